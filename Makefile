@@ -1,35 +1,64 @@
 # The two commands a user types on a fresh clone: `make run` and `make test`.
-# Both create (or refresh) the virtual environment .venv and install the project into it.
+#
+# Both set up the virtual environment .venv from the lock (requirements/lock.txt: every package,
+# pinned, with its hashes; the installer uv is itself pinned and hashed in requirements/uv.txt),
+# install ftelab into it (editable), compile the physics kernel once (with its progress shown),
+# then start the main job or run the tests.  `make lock` refreshes the lock to the newest
+# releases the lower bounds in pyproject.toml allow and runs every test on them.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
+TOOLS  := .tools
+UV     := $(TOOLS)/bin/uv
+LOCK   := requirements/lock.txt
 STAMP  := $(VENV)/.installed
+# pytest workers: both cores by default (`make test JOBS=1` runs in one process)
+JOBS   ?= 2
+export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: run test bench venv clean
+LOCK_ARGS := pyproject.toml --extra test --extra bench --group build --universal --python-version 3.11 --generate-hashes
 
-$(BIN)/python:
-	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
+.PHONY: run test test-fast check kernel bench lock venv clean
 
-# Re-install whenever the project's metadata changes.
-$(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+$(UV): requirements/uv.txt
+	$(PYTHON) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps --upgrade --target $(TOOLS) -r requirements/uv.txt
+	touch $(UV)
+
+# The environment follows the lock exactly (packages not in it are removed); then ftelab itself,
+# built with the setuptools of the lock (no isolated build fetching another one).
+$(STAMP): $(LOCK) pyproject.toml | $(UV)
+	test -x $(BIN)/python || $(UV) venv --quiet --python $(PYTHON) $(VENV)
+	$(UV) pip sync --quiet --python $(BIN)/python --require-hashes $(LOCK)
+	$(UV) pip install --quiet --python $(BIN)/python --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
 venv: $(STAMP)
 
-run: $(STAMP)
+# Compile the physics kernel now (once per change of its sources; a second or so when cached),
+# so that no user command and no test worker compiles it.
+kernel: $(STAMP)
+	$(BIN)/python -m ftelab.warmup
+
+run: kernel
 	$(BIN)/ftelab
 
-test: $(STAMP)
-	$(BIN)/python -m pytest -q
+test: kernel
+	$(BIN)/python -m pytest -q -n $(JOBS)
 
-bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[test,bench]'
+# The edit loop: no real-time, no subprocess tests, no type check (under 90 s warm).
+test-fast: kernel
+	$(BIN)/python -m pytest -q -n $(JOBS) -m "not live"
+
+bench: kernel
 	$(BIN)/python benchmarks/bench_engine.py
 	$(BIN)/python benchmarks/bench_daemon.py --quick
 	$(BIN)/python benchmarks/bench_console.py
 	$(BIN)/python benchmarks/bench_xplane.py
 
+# Refresh the lock to the newest allowed releases, install them, and run every test on them.
+lock: | $(UV)
+	$(UV) pip compile --quiet --upgrade $(LOCK_ARGS) -o $(LOCK)
+	$(MAKE) test
+
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) $(TOOLS) build *.egg-info

@@ -46,7 +46,13 @@ def rss_mb(pid: int) -> float:
 
 def start_daemon(sock: Path) -> subprocess.Popen[bytes]:
     env = dict(os.environ, FTELAB_SOCKET=str(sock), SDL_VIDEODRIVER="dummy")
-    proc = subprocess.Popen([sys.executable, "-m", "ftelab", "daemon", "f16", "--no-joystick"], env=env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ftelab", "daemon", "f16", "--no-joystick"],
+        env=env,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     t_end = time.monotonic() + 300
     while time.monotonic() < t_end:
         try:
@@ -118,20 +124,39 @@ async def main_async(args: argparse.Namespace) -> None:
         rss0 = rss_mb(pid)
         for n in (1, 8):
             share, frames = await clients_window(sock, n, args.window, pid)
-            print(f"  {n} client{'s' if n > 1 else ' '} at 30 Hz: daemon CPU {100 * share:5.1f} % of one core over {args.window:.0f} s ({frames / args.window / n:.1f} frames/s per client)")
+            print(
+                f"  {n} client{'s' if n > 1 else ' '} at 30 Hz: daemon CPU {100 * share:5.1f} % of one "
+                f"core over {args.window:.0f} s ({frames / args.window / n:.1f} frames/s per client)"
+            )
         with Client.connect(sock, role="instructor") as c:
-            c.command("weather", weather={"surface": {"from_deg": 220, "speed_kt": 10}, "layers": [{"alt_ft": 30000, "from_deg": 250, "speed_kt": 40}], "turbulence": {"intensity": "moderate", "seed": 1}})
+            c.command(
+                "weather",
+                weather={
+                    "surface": {"from_deg": 220, "speed_kt": 10},
+                    "layers": [{"alt_ft": 30000, "from_deg": 250, "speed_kt": 40}],
+                    "turbulence": {"intensity": "moderate", "seed": 1},
+                },
+            )
             c.command("fail", id="pitot", mode="blocked")
         share, frames = await clients_window(sock, 1, args.window, pid)
-        print(f"  1 client, moderate turbulence + wind shear + a failure active: daemon CPU {100 * share:5.1f} % of one core (the per-step weather/failure path)")
+        print(
+            "  1 client, moderate turbulence + wind shear + a failure active: daemon "
+            f"CPU {100 * share:5.1f} % of one core (the per-step weather/failure path)"
+        )
         with Client.connect(sock, role="instructor") as c:
             c.command("failure_clear_all")
             c.command("weather_preset", name="calm")
         lat = await latency(sock, args.samples)
-        print(f"  command -> first frame showing it: p50 {1e3 * pct(lat, 0.5):.1f} ms, p99 {1e3 * pct(lat, 0.99):.1f} ms over {len(lat)} commands (two publish intervals = 66.7 ms)")
+        print(
+            f"  command -> first frame showing it: p50 {1e3 * pct(lat, 0.5):.1f} ms, p99 "
+            f"{1e3 * pct(lat, 0.99):.1f} ms over {len(lat)} commands (two publish intervals = 66.7 ms)"
+        )
         with Client.connect(sock) as c:
             p = c.command("status")["pacing"]
-        print(f"  pacing so far: {p['overruns']} overruns in {p['ticks']} ticks, jitter p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms")
+        print(
+            f"  pacing so far: {p['overruns']} overruns in {p['ticks']} ticks, jitter "
+            f"p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms"
+        )
         c8 = [await AsyncClient.connect(sock, client=f"long{i}") for i in range(8)]
         for c in c8:
             await c.subscribe(frames_hz=30.0, events=False, alarms=False)
@@ -145,8 +170,14 @@ async def main_async(args: argparse.Namespace) -> None:
                 print(f"  ... {len(mem) - 1} of {args.long_min:g} min, RSS {mem[-1][1]:.1f} MB", flush=True)
         with Client.connect(sock) as c:
             p = c.command("status")["pacing"]
-        print(f"  after {args.long_min:g} min with 8 clients: RSS {rss0:.1f} MB at start, {mem[1][1] if len(mem) > 1 else mem[0][1]:.1f} MB after 1 min, {rss_mb(pid):.1f} MB at the end")
-        print(f"  pacing over the whole run: {p['overruns']} overruns in {p['ticks']} ticks, jitter p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms")
+        print(
+            f"  after {args.long_min:g} min with 8 clients: RSS {rss0:.1f} MB at start, "
+            f"{mem[1][1] if len(mem) > 1 else mem[0][1]:.1f} MB after 1 min, {rss_mb(pid):.1f} MB at the end"
+        )
+        print(
+            f"  pacing over the whole run: {p['overruns']} overruns in {p['ticks']} ticks, "
+            f"jitter p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms"
+        )
         for c in c8:
             await c.close()
     finally:

@@ -118,12 +118,20 @@ def main() -> None:
 
     print(f"ftelab engine benchmark: F-16 trimmed at its cruise condition, dt = 1/120 s, {DURATION:.0f} s simulated")
     t_single, sim = bench_single()
-    print(f"  single aircraft: {t_single * 1e3:8.1f} ms for {STEPS} steps  -> {DURATION / t_single:8.0f}x real time ({STEPS / t_single:,.0f} steps/s)")
+    print(
+        f"  single aircraft: {t_single * 1e3:8.1f} ms for {STEPS} steps  -> "
+        f"{DURATION / t_single:8.0f}x real time ({STEPS / t_single:,.0f} steps/s)"
+    )
     t_batch, failed = bench_batch(1000, batch_s)
     batch_rate = 1000 * batch_s / DT / t_batch
-    print(f"  batch N=1000:    {t_batch:8.2f} s  for {batch_s:.0f} s simulated -> {batch_rate:,.0f} aircraft-steps/s ({failed} stopped early)")
+    print(
+        f"  batch N=1000:    {t_batch:8.2f} s  for {batch_s:.0f} s simulated -> {batch_rate:,.0f} aircraft-steps/s ({failed} stopped early)"
+    )
     t_big, rss_big = batch_in_fresh_process(10_000, 1.0)
-    print(f"  batch N=10000:   {t_big:8.2f} s  for 1 s simulated; peak memory of that whole process {rss_big:.0f} MB (kernel loaded from cache)")
+    print(
+        f"  batch N=10000:   {t_big:8.2f} s  for 1 s simulated; peak memory "
+        f"of that whole process {rss_big:.0f} MB (kernel loaded from cache)"
+    )
     t_trim = bench_trim_cli()
     print(f"  'ftelab trim f16' (warm cache): {t_trim:.2f} s wall, whole process")
 
@@ -133,7 +141,10 @@ def main() -> None:
         return
     jsb_rate = STEPS / t_jsb
     print(f"  JSBSim f16:      {t_jsb * 1e3:8.1f} ms for {STEPS} steps  -> {DURATION / t_jsb:8.0f}x real time ({jsb_rate:,.0f} steps/s)")
-    print(f"  ratios: single / JSBSim = {t_jsb / t_single:.1f}x (goal >= 1); batch / JSBSim = {batch_rate / jsb_rate:.1f}x steps/s (goal >= 20)")
+    print(
+        f"  ratios: single / JSBSim = {t_jsb / t_single:.1f}x (goal >= 1); "
+        f"batch / JSBSim = {batch_rate / jsb_rate:.1f}x steps/s (goal >= 20)"
+    )
     _ = sim
 
 

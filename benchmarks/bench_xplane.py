@@ -48,7 +48,10 @@ def rate_line(times: list[float], asked: float) -> str:
     span = times[-1] - times[0]
     rate = (len(times) - 1) / span
     loss = max(0.0, 100.0 * (1.0 - rate / asked))
-    return f"{rate:6.1f} Hz (asked {asked:g}), loss {loss:4.1f} %, interval p50 {1e3 * statistics.median(gaps):.1f} ms, p99 {1e3 * pct(gaps, 0.99):.1f} ms, max {1e3 * max(gaps):.1f} ms"
+    p50, p99 = 1e3 * statistics.median(gaps), 1e3 * pct(gaps, 0.99)
+    return (
+        f"{rate:6.1f} Hz (asked {asked:g}), loss {loss:4.1f} %, interval p50 {p50:.1f} ms, p99 {p99:.1f} ms, max {1e3 * max(gaps):.1f} ms"
+    )
 
 
 async def rref_rate(fake: FakeXPlane, seconds: float) -> list[float]:
@@ -107,7 +110,9 @@ async def vehx_rate(fake: FakeXPlane, tmp: Path, seconds: float) -> list[float]:
 
     fake.handle_datagram = timed  # type: ignore[method-assign]
     sock = tmp / "visual.sock"
-    proc = start_daemon(sock, "c310", "--visual", "xplane", "--host", "127.0.0.1", "--port", str(fake.port), "--xplane-version", str(fake.version))
+    proc = start_daemon(
+        sock, "c310", "--visual", "xplane", "--host", "127.0.0.1", "--port", str(fake.port), "--xplane-version", str(fake.version)
+    )
     try:
         await wait_socket(sock)
         await asyncio.sleep(1.0)
@@ -165,7 +170,10 @@ async def main_async(args: argparse.Namespace) -> None:
         print(f"  RREF state, one dataref at 60 Hz:   {rate_line(await rref_rate(fake, args.seconds), 60.0)}")
         print(f"  VEHX from --visual xplane at 60 Hz: {rate_line(await vehx_rate(fake, tmp, args.seconds), 60.0)}")
         lat = await latency(fake, tmp, args.samples)
-        print(f"  fake state change -> daemon frame:  p50 {1e3 * pct(lat, 0.5):.1f} ms, p99 {1e3 * pct(lat, 0.99):.1f} ms, max {1e3 * max(lat):.1f} ms over {len(lat)} changes (goal p99 < 50 ms)")
+        print(
+            f"  fake state change -> daemon frame:  p50 {1e3 * pct(lat, 0.5):.1f} ms, p99 "
+            f"{1e3 * pct(lat, 0.99):.1f} ms, max {1e3 * max(lat):.1f} ms over {len(lat)} changes (goal p99 < 50 ms)"
+        )
     finally:
         await fake.close()
 

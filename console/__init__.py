@@ -1,2 +1,2 @@
 """The Textual console (instructor / observer station).  It talks to the daemon only through the
-wire protocol; it arrives with the console issue."""
+wire protocol (:mod:`ftelab.client`); ``docs/console.md`` describes its screens and keys."""

@@ -24,7 +24,9 @@ class _Dialog(ModalScreen[Any]):
     BINDINGS = CANCEL
     DEFAULT_CSS = """
     _Dialog { align: center middle; }
-    _Dialog > Vertical { width: auto; max-width: 90%; height: auto; max-height: 90%; border: thick $accent; background: $surface; padding: 1 2; }
+    _Dialog > Vertical {
+        width: auto; max-width: 90%; height: auto; max-height: 90%; border: thick $accent; background: $surface; padding: 1 2;
+    }
     _Dialog .title { text-style: bold; margin-bottom: 1; }
     _Dialog .buttons { height: auto; margin-top: 1; }
     _Dialog .buttons Button { margin-right: 2; }

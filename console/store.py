@@ -166,7 +166,8 @@ def _clean_catalogue(catalogue: Any) -> dict[str, Any]:
         items = catalogue.get(key)
         out[key] = [
             e for e in (items if isinstance(items, list) else [])
-            if isinstance(e, dict) and isinstance(e.get(_IDENT.get(key, "name")), str) and all(math.isfinite(_number(e.get(n))) for n in numbers)
+            if isinstance(e, dict) and isinstance(e.get(_IDENT.get(key, "name")), str)
+            and all(math.isfinite(_number(e.get(n))) for n in numbers)
         ]  # fmt: skip
     for key in ("profile", "limits", "surfaces", "geometry"):
         if not isinstance(out.get(key), dict):

@@ -1,3 +1,5 @@
-"""ftelab: the application shell (command line, and later the daemon and its client library)."""
+"""ftelab: the application shell: the command line (:mod:`ftelab.cli`), the headless runs, the
+real-time daemon (:mod:`ftelab.daemon`), its wire protocol (:mod:`ftelab.wire`) and client library
+(:mod:`ftelab.client`), and the joystick inputs."""
 
 __version__ = "0.1.0"

@@ -1,7 +1,7 @@
 """Client library for the ftelab daemon: asynchronous (:class:`AsyncClient`, used by the console)
 and blocking (:class:`Client`, used by ``ftelab ctl`` and scripts).  Sockets only: no engine.
 
-Both speak the protocol of ``docs/protocol.md`` through the codec of :mod:`sim_core.wire`.
+Both speak the protocol of ``docs/protocol.md`` through the codec of :mod:`ftelab.wire`.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ import time
 from pathlib import Path
 from typing import Any, AsyncIterator, Iterator
 
+from ftelab import wire
 from ftelab.paths import default_socket
-from sim_core import wire
 
 
 class ClientError(Exception):
@@ -136,7 +136,9 @@ class Client:
             raise ClientError(f"the daemon closed the connection: {reply.get('reason')}")
         return _raise_for(reply)
 
-    def subscribe(self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = False, alarms: bool = False) -> dict[str, Any]:
+    def subscribe(
+        self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = False, alarms: bool = False
+    ) -> dict[str, Any]:
         msg: dict[str, Any] = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
         if signals is not None:
             msg["signals"] = signals
@@ -284,7 +286,9 @@ class AsyncClient:
             self._waiting.pop(cid, None)
         return _raise_for(reply)
 
-    async def subscribe(self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = True, alarms: bool = True) -> dict[str, Any]:
+    async def subscribe(
+        self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = True, alarms: bool = True
+    ) -> dict[str, Any]:
         self._subscribed = asyncio.get_running_loop().create_future()
         msg: dict[str, Any] = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
         if signals is not None:

@@ -23,7 +23,8 @@ def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "console",
         help="the FTE's terminal console on a running daemon",
-        description="Open the Textual console on a running daemon: live strip charts, instruments, the three aircraft views, loading, events. Press ? in the console for every key.",
+        description="Open the Textual console on a running daemon: live strip charts, instruments, the three aircraft views, "
+        "loading, failures, weather, events. Press ? in the console for every key.",
     )
     p.add_argument("--socket", metavar="PATH", help="daemon socket (default $XDG_RUNTIME_DIR/ftelab/daemon.sock, or $FTELAB_SOCKET)")
     p.add_argument("--observer", action="store_true", help="watch only: every action that changes the flight is greyed out")
@@ -89,7 +90,13 @@ def start_daemon(profile: str, path: Path) -> tuple[subprocess.Popen[bytes], Pat
     log_path = ensure_private_dir(runtime_dir()) / "daemon.log"
     print(f"ftelab: starting the daemon on {profile} (log: {log_path})", file=sys.stderr, flush=True)
     log = open(log_path, "wb")
-    proc = subprocess.Popen([sys.executable, "-m", "ftelab", "daemon", profile, "--socket", str(path)], stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ftelab", "daemon", profile, "--socket", str(path)],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     log.close()
     shown = 0
     deadline = time.monotonic() + START_TIMEOUT_S

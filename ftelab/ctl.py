@@ -18,7 +18,9 @@ MPS_PER_KT = 1852.0 / 3600.0
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("ctl", help="send one command to a running daemon", description="Send one command to a running ftelab daemon and print the reply.")
+    p = sub.add_parser(
+        "ctl", help="send one command to a running daemon", description="Send one command to a running ftelab daemon and print the reply."
+    )
     p.add_argument("--socket", metavar="PATH", help="daemon socket (default: $FTELAB_SOCKET or the runtime directory)")
     p.add_argument("--json", action="store_true", help="print the reply as JSON")
     # the same two options after the command name, too (ftelab ctl watch alt_msl_m --json)
@@ -30,9 +32,11 @@ def add_parser(sub: Any) -> None:
     def cmd(name: str, help: str) -> argparse.ArgumentParser:  # noqa: A002 - argparse's word
         return c.add_parser(name, help=help, parents=[common])
 
-    for name, help_ in (("status", "run state, time, pacing, clients, alarms"), ("catalogue", "what the daemon offers (profile, signals, commands)"),
-                        ("freeze", "stop the clock"), ("run", "restart the clock"), ("reset", "back to the initial condition"),
-                        ("shutdown", "stop the daemon")):  # fmt: skip
+    for name, help_ in (
+        ("status", "run state, time, pacing, clients, alarms"), ("catalogue", "what the daemon offers (profile, signals, commands)"),
+        ("freeze", "stop the clock"), ("run", "restart the clock"), ("reset", "back to the initial condition"),
+        ("shutdown", "stop the daemon"),
+    ):  # fmt: skip
         cmd(name, help_)
     s = cmd("step", "advance N physics steps while frozen")
     s.add_argument("n", type=int)
@@ -89,7 +93,10 @@ def add_parser(sub: Any) -> None:
     s.add_argument("signals", nargs="*", metavar="SIGNAL", help="signal names (default: a few flight parameters)")
     s.add_argument("--count", type=int, help="stop after N frames")
     s.add_argument("--rate-hz", type=float, default=10.0, help="frame rate (default 10)")
-    s = cmd("fail", "arm a failure: ID MODE [key=value ...] (docs/failures.md: percent=50, at_s=60, signal=alt_msl_m value=304.8, until_s=300 ...)")
+    s = cmd(
+        "fail",
+        "arm a failure: ID MODE [key=value ...] (docs/failures.md: percent=50, at_s=60, signal=alt_msl_m value=304.8, until_s=300 ...)",
+    )
     s.add_argument("id")
     s.add_argument("mode")
     s.add_argument("params", nargs="*", metavar="KEY=VALUE")
@@ -191,7 +198,11 @@ def request(a: argparse.Namespace) -> tuple[str, dict[str, Any]]:
             args["release"] = True
         return "controls", args
     if cmd == "trim-surfaces":
-        return "trim_surfaces", {f"{s}_rad": math.radians(getattr(a, f"{s}_deg")) for s in ("elevator", "aileron", "rudder", "flap") if getattr(a, f"{s}_deg") is not None}
+        return "trim_surfaces", {
+            f"{s}_rad": math.radians(getattr(a, f"{s}_deg"))
+            for s in ("elevator", "aileron", "rudder", "flap")
+            if getattr(a, f"{s}_deg") is not None
+        }
     if cmd == "manoeuvre":
         if (a.amplitude_deg is None) == (a.amplitude is None):
             raise SystemExit("ftelab ctl: error: manoeuvre needs --amplitude-deg (surfaces) or --amplitude (throttle, stick inputs)")
@@ -275,8 +286,11 @@ def _weather_file(path: str) -> dict[str, Any]:
     return data.get("weather", data) if isinstance(data.get("weather", data), dict) else data
 
 
-INSTRUCTOR = {"fail", "failure_clear", "failure_clear_all", "weather", "weather_preset", "weather_save", "gust", "freeze", "run", "reset", "shutdown", "step", "time_scale", "trim", "reposition", "snapshot_save", "snapshot_recall",
-              "snapshot_delete", "loading", "controls", "trim_surfaces", "manoeuvre", "record_start", "record_stop", "seek"}  # fmt: skip
+INSTRUCTOR = {
+    "fail", "failure_clear", "failure_clear_all", "weather", "weather_preset", "weather_save", "gust", "freeze", "run", "reset",
+    "shutdown", "step", "time_scale", "trim", "reposition", "snapshot_save", "snapshot_recall", "snapshot_delete", "loading",
+    "controls", "trim_surfaces", "manoeuvre", "record_start", "record_stop", "seek",
+}  # fmt: skip
 DEFAULT_WATCH = ["t_s", "alt_msl_m", "tas_mps", "cas_mps", "vs_mps", "theta_rad", "phi_rad", "psi_rad", "alpha_rad", "nz_g"]
 
 
@@ -338,8 +352,10 @@ def _human(name: str, result: dict[str, Any]) -> str:
     if name == "status":
         p = result["pacing"]
         lines = [
-            f"{result['description']}: {result['state']}, t = {result['t_s']:.2f} s, time scale {result['time_scale']}, source {result['source']}",
-            f"pacing: {p['overruns']} overruns in {p['ticks']} ticks, jitter p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms",
+            f"{result['description']}: {result['state']}, t = {result['t_s']:.2f} "
+            f"s, time scale {result['time_scale']}, source {result['source']}",
+            f"pacing: {p['overruns']} overruns in {p['ticks']} ticks, jitter "
+            f"p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms",
             f"recording: {result['recording']['path'] if result['recording']['active'] else 'off'}",
             f"clients: {len(result['clients'])}; snapshots: {', '.join(result['snapshots']) or 'none'}",
         ]
@@ -347,12 +363,17 @@ def _human(name: str, result: dict[str, Any]) -> str:
         return "\n".join(lines)
     if name == "loading":
         v = "; ".join(result["violations"]) or "within limits"
-        return f"mass {result['mass_kg']:.1f} kg, CG {100 * result['cg_x_mac']:.2f} % MAC, fuel {result['fuel_kg']:.1f} kg: {v}{'' if result['applied'] else ' (not applied)'}"
+        applied = "" if result["applied"] else " (not applied)"
+        return f"mass {result['mass_kg']:.1f} kg, CG {100 * result['cg_x_mac']:.2f} % MAC, fuel {result['fuel_kg']:.1f} kg: {v}{applied}"
     if name in ("trim", "reposition"):
         d = math.degrees
         thr = ", ".join(f"{t:.3f}" for t in result["throttle"])
-        return f"trimmed: alpha {d(result['alpha_rad']):.3f} deg, theta {d(result['theta_rad']):.3f} deg, elevator {d(result['elevator_rad']):.3f} deg, throttle {thr}"
+        return (
+            f"trimmed: alpha {d(result['alpha_rad']):.3f} deg, theta {d(result['theta_rad']):.3f} deg, "
+            f"elevator {d(result['elevator_rad']):.3f} deg, throttle {thr}"
+        )
     if name == "catalogue":
         prof = result.get("profile", {})
-        return f"{prof.get('name', '')}: {prof.get('title', '')}\nsignals: {len(result['signals'])}; commands: {', '.join(c['name'] for c in result['commands'])}"
+        commands = ", ".join(c["name"] for c in result["commands"])
+        return f"{prof.get('name', '')}: {prof.get('title', '')}\nsignals: {len(result['signals'])}; commands: {commands}"
     return json.dumps(result, indent=1) if result else "ok"

@@ -11,14 +11,17 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-
 from ftelab.recording import CsvRecorder, write_sidecar
-
 from sim_core.units import KG_PER_LB, M_PER_FT, MPS_PER_KT
 
 
 def add_run_parser(sub: Any) -> None:
-    p = sub.add_parser("run", help="fly a profile headless, faster than real time, and write a CSV", description="Fly PROFILE for --duration seconds (trimmed at its cruise condition unless a scenario says otherwise) and write every step's signals to --out (CSV, signal names as headers, SI units) plus a JSON sidecar.")
+    p = sub.add_parser(
+        "run",
+        help="fly a profile headless, faster than real time, and write a CSV",
+        description="Fly PROFILE for --duration seconds (trimmed at its cruise condition unless a scenario says otherwise) "
+        "and write every step's signals to --out (CSV, signal names as headers, SI units) plus a JSON sidecar.",
+    )
     p.add_argument("profile", metavar="PROFILE", help="profile path or bundled name (see 'ftelab profiles')")
     p.add_argument("--duration", type=float, required=True, metavar="S", help="simulated time, seconds")
     p.add_argument("--dt", type=float, metavar="S", help="physics time step, s (default 1/120)")
@@ -35,7 +38,12 @@ def add_run_parser(sub: Any) -> None:
 
 
 def add_trim_parser(sub: Any) -> None:
-    p = sub.add_parser("trim", help="print the trim solution at a flight condition", description="Solve for the equilibrium of PROFILE at a true airspeed and altitude (straight, climbing/descending at --gamma-deg, or a coordinated turn) and print it.")
+    p = sub.add_parser(
+        "trim",
+        help="print the trim solution at a flight condition",
+        description="Solve for the equilibrium of PROFILE at a true airspeed and altitude (straight, climbing/descending "
+        "at --gamma-deg, or a coordinated turn) and print it.",
+    )
     p.add_argument("profile", metavar="PROFILE")
     p.add_argument("--tas-mps", type=float, required=True, metavar="V", help="true airspeed, m/s")
     p.add_argument("--alt-m", type=float, required=True, metavar="H", help="altitude above MSL, m")
@@ -56,7 +64,7 @@ def add_profiles_parser(sub: Any) -> None:
 
 # --- ftelab profiles ------------------------------------------------------------------------
 def cmd_profiles(args: argparse.Namespace) -> int:
-    from sim_core.profile_loader import bundled_profiles, load_profile
+    from sim_core.aircraft.loader import bundled_profiles, load_profile
 
     for name in bundled_profiles():
         p = load_profile(name)
@@ -136,7 +144,15 @@ def fly_to_csv(sim: Any, *, duration_s: float, out: Path, every: int, meta: dict
     def take_events() -> None:
         for ev in sim.pop_events():
             kind = "failure" if ev["kind"].startswith("failure") else ev["kind"]
-            events.append({"t_s": ev["t_s"], "kind": kind, "what": ev["kind"], "message": ev["text"], **{k: v for k, v in ev.items() if k not in ("t_s", "kind", "text")}})
+            events.append(
+                {
+                    "t_s": ev["t_s"],
+                    "kind": kind,
+                    "what": ev["kind"],
+                    "message": ev["text"],
+                    **{k: v for k, v in ev.items() if k not in ("t_s", "kind", "text")},
+                }
+            )
 
     with CsvRecorder(out, names) as rec:
         rec.write(sim.signal_vector()[None, :])
@@ -226,9 +242,9 @@ def _warm_kernel() -> None:
 
 
 def _run_metadata(sim: Any, scenario: Any, every: int) -> dict[str, Any]:
-    from sim_core.failures import failure_to_mapping
+    from sim_core.environment.weather import weather_to_mapping
+    from sim_core.failures.catalogue import failure_to_mapping
     from sim_core.signals import signal_table
-    from sim_core.weather import weather_to_mapping
 
     p = sim.profile
     check = sim.loading_check()
@@ -267,19 +283,32 @@ def _print_run_summary(sim: Any, scenario: Any, r: RunOutcome, *, out: Path, col
     how = "trimmed" if sim.last_trim is not None else "from the scenario's state"
     print(f"ftelab run: {p.name} ({p.title}), scenario {scenario.name!r}, {how}")
     factor = sim.time_s / r.wall_s if r.wall_s > 0 else math.inf
-    print(f"  {sim.time_s:.1f} s simulated in {r.wall_s:.2f} s ({factor:.0f}x real time); dt {sim.dt:.6g} s, {sim.integrator}, {sim.attitude} attitude")
+    print(
+        f"  {sim.time_s:.1f} s simulated in {r.wall_s:.2f} s ({factor:.0f}x real "
+        f"time); dt {sim.dt:.6g} s, {sim.integrator}, {sim.attitude} attitude"
+    )
     for label, s in (("start", r.start), ("end  ", r.end)):
-        print(f"  {label}: alt {s['alt_msl_m'] / M_PER_FT:8.0f} ft  TAS {s['tas_mps'] / MPS_PER_KT:6.1f} kt  CAS {s['cas_mps'] / MPS_PER_KT:6.1f} kt  heading {heading_deg(s['psi_rad']):05.1f} deg  pitch {math.degrees(s['theta_rad']):+6.2f} deg  bank {math.degrees(s['phi_rad']):+6.1f} deg")
+        print(
+            f"  {label}: alt {s['alt_msl_m'] / M_PER_FT:8.0f} ft  TAS {s['tas_mps'] / MPS_PER_KT:6.1f} kt  "
+            f"CAS {s['cas_mps'] / MPS_PER_KT:6.1f} kt  heading {heading_deg(s['psi_rad']):05.1f} deg  "
+            f"pitch {math.degrees(s['theta_rad']):+6.2f} deg  bank {math.degrees(s['phi_rad']):+6.1f} deg"
+        )
     fuel_used = r.start["fuel_kg"] - r.end["fuel_kg"]
     e = r.extremes
-    print(f"  nz {e['nz_g_min']:.2f} .. {e['nz_g_max']:.2f} g, alpha up to {math.degrees(e['alpha_rad_max']):.1f} deg, CAS up to {e['cas_mps_max'] / MPS_PER_KT:.0f} kt; fuel used {fuel_used:.2f} kg ({fuel_used / KG_PER_LB:.1f} lb)")
+    print(
+        f"  nz {e['nz_g_min']:.2f} .. {e['nz_g_max']:.2f} g, alpha up to {math.degrees(e['alpha_rad_max']):.1f} deg, CAS "
+        f"up to {e['cas_mps_max'] / MPS_PER_KT:.0f} kt; fuel used {fuel_used:.2f} kg ({fuel_used / KG_PER_LB:.1f} lb)"
+    )
     lim = p.limits
     if e["cas_mps_max"] > lim.vne_mps:
         print(f"  warning: CAS reached {e['cas_mps_max'] / MPS_PER_KT:.0f} kt, above the profile's Vne {lim.vne_mps / MPS_PER_KT:.0f} kt")
     if e["mach_max"] > lim.mmo:
         print(f"  warning: Mach reached {e['mach_max']:.2f}, above the profile's Mmo {lim.mmo:.2f}")
     if e["alpha_rad_max"] > lim.stall_alpha_rad:
-        print(f"  warning: alpha reached {math.degrees(e['alpha_rad_max']):.1f} deg, beyond the profile's stall angle {math.degrees(lim.stall_alpha_rad):.1f} deg")
+        print(
+            f"  warning: alpha reached {math.degrees(e['alpha_rad_max']):.1f} deg, beyond "
+            f"the profile's stall angle {math.degrees(lim.stall_alpha_rad):.1f} deg"
+        )
     for v in sim.loading_check().violations:
         print(f"  warning: {v}")
     print(f"  wrote {out} ({r.rows} rows x {columns} columns at {1.0 / (every * sim.dt):g} Hz) and {r.sidecar}")
@@ -287,9 +316,9 @@ def _print_run_summary(sim: Any, scenario: Any, r: RunOutcome, *, out: Path, col
 
 # --- ftelab trim --------------------------------------------------------------------------------
 def cmd_trim(args: argparse.Namespace) -> int:
-    from sim_core.simulation import Simulation
+    from sim_core.analysis.trim import TrimTarget
     from sim_core.scenario import InitialCondition, Scenario
-    from sim_core.trim import TrimTarget
+    from sim_core.simulation import Simulation
 
     _check_finite(args, "tas_mps", "alt_m", "gamma_deg", "turn_rate_dps", "bank_deg", "cg_x_mac", "mass_kg")
     _warm_kernel()
@@ -310,18 +339,33 @@ def cmd_trim(args: argparse.Namespace) -> int:
     check = sim.loading_check()
     if args.json:
         doc = res.as_dict()
-        doc.update({"profile": sim.profile.name, "tas_mps": args.tas_mps, "alt_m": args.alt_m, "mass_kg": check.mass_kg, "cg_x_mac": check.cg_x_mac, "loading_violations": list(check.violations)})
+        doc.update(
+            {
+                "profile": sim.profile.name,
+                "tas_mps": args.tas_mps,
+                "alt_m": args.alt_m,
+                "mass_kg": check.mass_kg,
+                "cg_x_mac": check.cg_x_mac,
+                "loading_violations": list(check.violations),
+            }
+        )
         print(json.dumps(doc))
         return 0
     d = math.degrees
     kind = "straight" if not (target.turn_rate_radps or target.bank_rad) else f"coordinated turn at {d(res.turn_rate_radps):.2f} deg/s"
-    print(f"{sim.profile.name} trim at {args.tas_mps:.2f} m/s TAS ({args.tas_mps / MPS_PER_KT:.1f} kt), {args.alt_m:.0f} m ({args.alt_m / M_PER_FT:.0f} ft), gamma {args.gamma_deg:.2f} deg, {kind}")
+    print(
+        f"{sim.profile.name} trim at {args.tas_mps:.2f} m/s TAS ({args.tas_mps / MPS_PER_KT:.1f} kt), "
+        f"{args.alt_m:.0f} m ({args.alt_m / M_PER_FT:.0f} ft), gamma {args.gamma_deg:.2f} deg, {kind}"
+    )
     print(f"  alpha    {d(res.alpha_rad):9.4f} deg    theta {d(res.theta_rad):9.4f} deg")
     print(f"  beta     {d(res.beta_rad):9.4f} deg    phi   {d(res.phi_rad):9.4f} deg")
     print(f"  elevator {d(res.elevator_rad):9.4f} deg    aileron {d(res.aileron_rad):8.4f} deg    rudder {d(res.rudder_rad):8.4f} deg")
     for i, (thr, pw) in enumerate(zip(res.throttle, res.power_pct)):
         print(f"  throttle {thr:9.4f} (engine {i + 1}, power {pw:.2f} %)")
-    print(f"  mass {check.mass_kg:.1f} kg ({check.mass_kg / KG_PER_LB:.0f} lb), CG {check.cg_x_mac * 100:.2f} % MAC; largest residual {res.residual:.2g}")
+    print(
+        f"  mass {check.mass_kg:.1f} kg ({check.mass_kg / KG_PER_LB:.0f} lb), CG "
+        f"{check.cg_x_mac * 100:.2f} % MAC; largest residual {res.residual:.2g}"
+    )
     for w in list(res.warnings) + list(check.violations):
         print(f"  warning: {w}")
     return 0
@@ -337,5 +381,7 @@ def _set_mass(sim: Any, mass_kg: float) -> None:
     cap = sum(t.capacity_kg for t in p.tanks)
     need = mass_kg - dry
     if not p.tanks or need < -1e-9 or need > cap + 1e-9:
-        raise LoadingError(f"mass {mass_kg:.1f} kg cannot be reached by fuel alone: {dry:.1f} .. {dry + cap:.1f} kg with the current payload")
+        raise LoadingError(
+            f"mass {mass_kg:.1f} kg cannot be reached by fuel alone: {dry:.1f} .. {dry + cap:.1f} kg with the current payload"
+        )
     sim.set_loading(fuel_kg={t.name: t.capacity_kg * need / cap for t in p.tanks})

@@ -1,12 +1,15 @@
 """Compile (or load from numba's on-disk cache) the physics kernel before the real work starts.
 
-The first run on a machine compiles the kernel (tens of seconds on two cores); later runs load it
-from the cache in well under a second.  When the warm-up takes longer than half a second, a line
-on stderr says what is happening and counts the seconds, so a first run never looks hung.
+The first run on a machine compiles the kernel (about a minute on two cores); later runs load it
+from the cache in a fraction of a second.  ``make run`` and ``make test`` compile every entry
+point during set-up (``python -m ftelab.warmup``, each part with its time), so that no user
+command and no test worker compiles.  A command that finds the cache cold still says what is
+happening and counts the seconds (:func:`ensure_compiled`), so a first run never looks hung.
 """
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from typing import Callable
@@ -14,8 +17,47 @@ from typing import Callable
 _done = False
 
 
+def _single() -> None:
+    """One aircraft: trim, the compiled loop with recorded rows, the signals."""
+    from sim_core.simulation import Simulation
+
+    sim = Simulation("f16")
+    sim.advance(2, record_every=1)
+    sim.signals()
+
+
+def _stepwise() -> None:
+    """One aircraft with a failure active (the step-at-a-time path and the indicated signals)
+    and the quaternion attitude."""
+    from sim_core.simulation import Simulation
+
+    sim = Simulation("c310", attitude="quaternion")
+    sim.fail({"id": "engine.1", "mode": "flameout"})
+    sim.advance(2, record_every=1)
+
+
+def _batch() -> None:
+    """Many aircraft at once (the parallel loop)."""
+    import numpy as np
+
+    from sim_core.batch import simulate_batch
+    from sim_core.simulation import Simulation
+
+    sim = Simulation("f16")
+    simulate_batch("f16", np.tile(sim.state, (2, 1)), duration_s=2 * sim.dt, dt=sim.dt)
+
+
+PARTS: tuple[tuple[str, Callable[[], None]], ...] = (
+    ("one aircraft (trim, step, signals)", _single),
+    ("failures and the quaternion attitude", _stepwise),
+    ("batches of aircraft", _batch),
+)
+"""Every compiled entry point, reached the way a user's command reaches it."""
+
+
 def ensure_compiled(say: Callable[[str], None]) -> None:
-    """Run every kernel entry point once on a real aircraft (idempotent within a process)."""
+    """Load (or compile) what one aircraft needs (idempotent within a process); when that takes
+    more than half a second, say so and count the seconds."""
     global _done
     if _done:
         return
@@ -34,14 +76,43 @@ def ensure_compiled(say: Callable[[str], None]) -> None:
     thread = threading.Thread(target=ticker, daemon=True)
     thread.start()
     try:
-        from sim_core.simulation import Simulation
-
-        sim = Simulation("f16")
-        sim.advance(2, record_every=1)
-        sim.signals()
+        _single()
     finally:
         stop.set()
         thread.join()
     if shown.is_set():
         say(f"ftelab: kernel ready after {time.perf_counter() - t0:.1f} s")
     _done = True
+
+
+def main() -> int:
+    """Compile every part of the kernel, printing each part and its time (set-up step)."""
+
+    def say(text: str) -> None:
+        print(text, file=sys.stderr, flush=True)
+
+    t0 = time.perf_counter()
+    from sim_core.dynamics.jit import CACHE_DIR
+
+    for i, (what, part) in enumerate(PARTS, 1):
+        t = time.perf_counter()
+        done = threading.Event()
+
+        def ticker(label: str = what, start: float = t) -> None:
+            while not done.wait(5.0):
+                say(f"ftelab:   ... {label}: {time.perf_counter() - start:.0f} s")
+
+        thread = threading.Thread(target=ticker, daemon=True)
+        thread.start()
+        try:
+            part()
+        finally:
+            done.set()
+            thread.join()
+        say(f"ftelab: kernel [{i}/{len(PARTS)}] {what}: {time.perf_counter() - t:.1f} s")
+    say(f"ftelab: physics kernel ready in {time.perf_counter() - t0:.1f} s (cache: {CACHE_DIR})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,7 +1,7 @@
 """The same physics for N aircraft at once: sweeps and Monte Carlo.
 
 :func:`simulate_batch` advances an ``(N, 12)`` (Euler) or ``(N, 13)`` (quaternion) array of initial
-states with per-aircraft loading, controls and environment, running the very :func:`~sim_core.step.step`
+states with per-aircraft loading, controls and environment, running the very :func:`~sim_core.dynamics.step.step`
 a :class:`~sim_core.simulation.Simulation` runs, in parallel over the aircraft (numba ``prange``).
 """
 
@@ -11,17 +11,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim_core import propulsion
-from sim_core.environment import N_ENV, Environment, check_environment
-from sim_core.loading import check_amounts
+from sim_core.aircraft.loader import load_profile
+from sim_core.aircraft.loading import check_amounts
+from sim_core.aircraft.mass import N_MASS
+from sim_core.aircraft.model import N_SURF, build_kernel_model, flatten_model, make_scratch
+from sim_core.aircraft.profile import Profile
+from sim_core.dynamics.loops import prepare_batch, run_batch
+from sim_core.dynamics.state import ATTITUDE_CODES, LAYOUTS, AttitudeMode
+from sim_core.dynamics.step import OK, STATUS_TEXT
+from sim_core.environment.vector import N_ENV, Environment, check_environment
 from sim_core.errors import SimError
-from sim_core.jit import kernel_function
-from sim_core.mass import N_MASS, mass_properties
-from sim_core.model import N_SURF, KernelModel, Scratch, build_kernel_model, flatten_model, make_scratch
-from sim_core.profile import Profile
-from sim_core.profile_loader import load_profile
-from sim_core.state import ATTITUDE_CODES, LAYOUTS, AttitudeMode
-from sim_core.step import OK, STATUS_TEXT, run_batch
 
 
 @dataclass(frozen=True)
@@ -39,7 +38,11 @@ class BatchResult:
 
     def failures(self) -> list[str]:
         """One line per aircraft that stopped early."""
-        return [f"aircraft {i}: stopped at t = {self.steps_done[i] * self.dt:.3f} s: {STATUS_TEXT[int(s)]}" for i, s in enumerate(self.status) if s != OK]
+        return [
+            f"aircraft {i}: stopped at t = {self.steps_done[i] * self.dt:.3f} s: {STATUS_TEXT[int(s)]}"
+            for i, s in enumerate(self.status)
+            if s != OK
+        ]
 
 
 def _per_aircraft(value: object, n: int, width: int, name: str, default: float = 0.0) -> np.ndarray:
@@ -54,14 +57,6 @@ def _per_aircraft(value: object, n: int, width: int, name: str, default: float =
     if not np.all(np.isfinite(out)):
         raise SimError(f"{name}: values must be finite")
     return out
-
-
-@kernel_function
-def _prepare(model: KernelModel, payload: np.ndarray, fuel: np.ndarray, cg_shift: np.ndarray, throttle: np.ndarray, massp: np.ndarray, power: np.ndarray, scr: Scratch) -> None:
-    for i in range(payload.shape[0]):
-        mass_properties(model.mass, payload[i], fuel[i], cg_shift[i], massp[i])
-        for e in range(model.engines.n):
-            power[i, e] = propulsion.commanded_power(model.engines, e, throttle[i, e], scr.eng_var, scr.eng_idx, scr.eng_frac)
 
 
 def simulate_batch(
@@ -115,12 +110,15 @@ def simulate_batch(
         check_environment(env[i])
     massp = np.zeros((n, N_MASS))
     power = np.zeros((n, ne))
-    _prepare(model, payload, fuel, shift, thr, massp, power, make_scratch(model, n_state))
+    prepare_batch(model, payload, fuel, shift, thr, massp, power, make_scratch(model, n_state))
     running = np.ones((n, ne))
     status = np.zeros(n, dtype=np.int64)
     steps_done = np.zeros(n, dtype=np.int64)
     n_steps = int(round(duration_s / dt))
-    surf_cmd = surf.copy()
+    surf_cmd = surf[:, None, :].copy()  # one held command row per aircraft
     scratch = make_scratch(model, n_state, n)
-    run_batch(x, mode, surf, power, running, fuel, payload, shift, massp, surf_cmd, thr, env, flatten_model(model), dt, n_steps, status, steps_done, scratch)
+    run_batch(
+        x, mode, surf, power, running, fuel, payload, shift, massp, surf_cmd, thr[:, None, :].copy(), env,
+        flatten_model(model), dt, n_steps, status, steps_done, scratch, 0, np.zeros((1, 1)),
+    )  # fmt: skip
     return BatchResult(states=x, status=status, steps_done=steps_done, dt=dt, fuel_kg=fuel)

@@ -14,9 +14,9 @@ from typing import Any, Literal
 
 import numpy as np
 
-from sim_core.environment import Environment
+from sim_core.dynamics.state import AttitudeMode
+from sim_core.environment.vector import Environment
 from sim_core.errors import ScenarioError
-from sim_core.state import AttitudeMode
 from sim_core.tomlread import Reader, load_toml
 from sim_core.units import KG_PER_LB
 
@@ -113,11 +113,11 @@ class Scenario:
     integrator: Integrator = "rk4"
     dt_s: float | None = None
     weather: Any = None
-    """A :class:`~sim_core.weather.WeatherSpec` (the ``[weather]`` table), or None for the
+    """A :class:`~sim_core.environment.weather.WeatherSpec` (the ``[weather]`` table), or None for the
     ``[environment]`` wind alone."""
     failures: tuple[tuple[dict[str, Any], str], ...] = ()
     """The ``[[failures]]`` entries as given, with their key path; they are checked against the
-    aircraft's failure catalogue when a simulation starts (:mod:`sim_core.failures`)."""
+    aircraft's failure catalogue when a simulation starts (:mod:`sim_core.failures.catalogue`)."""
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -142,8 +142,8 @@ def load_scenario(path: str | Path) -> Scenario:
     inputs = tuple(_input(r) for r in top.tables("inputs"))
     weather = None
     if top.has("weather"):
+        from sim_core.environment.weather import weather_from_mapping
         from sim_core.errors import WeatherError
-        from sim_core.weather import weather_from_mapping
 
         try:
             weather = weather_from_mapping(top.raw("weather"), f"{path}: weather")

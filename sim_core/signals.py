@@ -99,12 +99,8 @@ TAS, CAS, EAS, MACH, QBAR = (_NAMES.index(n) for n in ("tas_mps", "cas_mps", "ea
 ALPHA, BETA = _NAMES.index("alpha_rad"), _NAMES.index("beta_rad")
 GS, TRACK, GAMMA, VS = (_NAMES.index(n) for n in ("gs_mps", "track_rad", "gamma_rad", "vs_mps"))
 NX, NY, NZ = (_NAMES.index(n) for n in ("nx_g", "ny_g", "nz_g"))
-ELEVATOR, AILERON, RUDDER, FLAP = (
-    _NAMES.index(n) for n in ("elevator_rad", "aileron_rad", "rudder_rad", "flap_rad")
-)
-STICK_PITCH, STICK_ROLL, PEDAL, THROTTLE_CMD = (
-    _NAMES.index(n) for n in ("stick_pitch", "stick_roll", "pedal", "throttle_cmd")
-)
+ELEVATOR, AILERON, RUDDER, FLAP = (_NAMES.index(n) for n in ("elevator_rad", "aileron_rad", "rudder_rad", "flap_rad"))
+STICK_PITCH, STICK_ROLL, PEDAL, THROTTLE_CMD = (_NAMES.index(n) for n in ("stick_pitch", "stick_roll", "pedal", "throttle_cmd"))
 MASS, CG_X_MAC, FUEL = (_NAMES.index(n) for n in ("mass_kg", "cg_x_mac", "fuel_kg"))
 RHO, TEMP, PRESSURE = (_NAMES.index(n) for n in ("rho_kgpm3", "temp_k", "pressure_pa"))
 WIND_N, WIND_E, WIND_D = (_NAMES.index(n) for n in ("wind_n_mps", "wind_e_mps", "wind_d_mps"))
@@ -120,9 +116,5 @@ def signal_names(n_engines: int) -> tuple[str, ...]:
 
 def signal_table(n_engines: int) -> tuple[Signal, ...]:
     """The full signal table (names, units, meanings) for ``n_engines`` engines."""
-    per_engine = [
-        Signal(s.name.format(i=i + 1), s.unit, s.meaning.format(i=i + 1))
-        for i in range(n_engines)
-        for s in ENGINE_SIGNALS
-    ]
+    per_engine = [Signal(s.name.format(i=i + 1), s.unit, s.meaning.format(i=i + 1)) for i in range(n_engines) for s in ENGINE_SIGNALS]
     return SIGNALS + tuple(per_engine)

@@ -1,6 +1,6 @@
 """The executive: one aircraft, its loading, its commands, stepping, signals, snapshots and trim.
 
-``Simulation(profile, scenario)`` owns the state arrays; :func:`sim_core.step.step` (compiled) does
+``Simulation(profile, scenario)`` owns the state arrays; :func:`sim_core.dynamics.step.step` (compiled) does
 the physics.  Commands reaching the surfaces are ``trim + pilot stick + scripted inputs``; the
 throttle lever of each engine is ``lever + scripted inputs`` (clipped to 0..1).  Pilot stick, roll
 and pedal inputs (-1..1, pull/right/right-pedal positive) map onto the surface travel: full pull
@@ -17,28 +17,36 @@ from typing import Any, Sequence
 import numpy as np
 
 from sim_core import signals as sg
-from sim_core import step as kernel
-from sim_core.adaptive import run_adaptive
-from sim_core.environment import E_ASYM_GAIN, E_ASYM_POS, E_GUST_P, E_ISA_DEV, E_SURF_BIAS, E_SURF_GAIN, E_TERRAIN, E_WIND_N, E_WIND_RATE
+from sim_core.aircraft.loader import load_profile
+from sim_core.aircraft.loading import LoadingCheck, apply_loading, limits_check
+from sim_core.aircraft.mass import M_CG, N_MASS
+from sim_core.aircraft.model import N_SURF, S_AILERON, S_ELEVATOR, S_RUDDER, SURFACES, build_kernel_model, make_scratch
+from sim_core.aircraft.profile import Profile
+from sim_core.analysis.trim import TrimResult, TrimTarget, trim
+from sim_core.dynamics import loops
+from sim_core.dynamics import step as kernel
+from sim_core.dynamics.frames import dcm_body_from_ned, quat_from_euler
+from sim_core.dynamics.outputs import compute_signals
+from sim_core.dynamics.state import ATT, ATTITUDE_CODES, LAYOUTS, POS, RATES, VEL, AttitudeMode, state_names
+from sim_core.environment.atmosphere import check_altitude
+from sim_core.environment.gust import CosineGust
+from sim_core.environment.microburst import Microburst
+from sim_core.environment.vector import (
+    E_ASYM_GAIN,
+    E_ASYM_POS,
+    E_GUST_P,
+    E_ISA_DEV,
+    E_SURF_BIAS,
+    E_SURF_GAIN,
+    E_TERRAIN,
+    E_WIND_N,
+    E_WIND_RATE,
+)
+from sim_core.environment.weather import WeatherSpec, WeatherState
 from sim_core.errors import DivergenceError, FailureError, ScenarioError, SimError
-from sim_core.failure_state import FailureManager, control_derivatives
-from sim_core.failures import FailureDef, FailureSpec, catalogue, failure_from_mapping
-from sim_core.frames import dcm_body_from_ned
-from sim_core.frames import quat_from_euler
-from sim_core.jit import hot_loop
-from sim_core.loading import LoadingCheck, apply_loading, limits_check
-from sim_core.mass import M_CG, N_MASS
-from sim_core.model import N_SURF, SURFACES, S_AILERON, S_ELEVATOR, S_RUDDER, KernelModel, Scratch, build_kernel_model, make_scratch
-from sim_core.atmosphere import check_altitude
-from sim_core.outputs import compute_signals
-from sim_core.profile import Profile
-from sim_core.profile_loader import load_profile
+from sim_core.failures.catalogue import FailureDef, FailureSpec, catalogue, failure_from_mapping
+from sim_core.failures.manager import FailureManager, control_derivatives
 from sim_core.scenario import CONTROLS, SHAPES, Integrator, Loading, Scenario, ScriptedInput
-from sim_core.state import ATT, ATTITUDE_CODES, LAYOUTS, POS, RATES, VEL, AttitudeMode, state_names
-from sim_core.trim import TrimResult, TrimTarget, trim
-from sim_core.gust import CosineGust
-from sim_core.microburst import Microburst
-from sim_core.weather import WeatherSpec, WeatherState
 
 DEFAULT_DT = 1.0 / 120.0
 PILOT_INPUTS = ("stick_pitch", "stick_roll", "pedal")
@@ -68,28 +76,6 @@ class Snapshot:
     dt: float
     failures: dict = field(default_factory=dict)
     weather: Any = None
-
-
-@hot_loop()
-def _run(
-    x: np.ndarray, mode: int, surf: np.ndarray, power: np.ndarray, running: np.ndarray, fuel: np.ndarray,
-    payload: np.ndarray, cg_shift: np.ndarray, massp: np.ndarray, surf_cmd: np.ndarray, thr_cmd: np.ndarray,
-    env: np.ndarray, model: KernelModel, dt: float, n_steps: int, step0: int, record_every: int,
-    rec: np.ndarray, scr: Scratch,
-) -> tuple[int, int]:  # fmt: skip
-    """``n_steps`` steps of one aircraft; command row ``min(k, rows-1)`` drives step ``k``; a row of
-    signals is written into ``rec`` after every ``record_every`` steps.  Returns (status, steps done)."""
-    rows = surf_cmd.shape[0]
-    r = 0
-    for k in range(n_steps):
-        j = min(k, rows - 1)
-        s = kernel.step(x, mode, surf, power, running, fuel, payload, cg_shift, massp, surf_cmd[j], thr_cmd[j], env, model, dt, scr)
-        if s != kernel.OK:
-            return s, k + 1
-        if record_every > 0 and (k + 1) % record_every == 0 and r < rec.shape[0]:
-            compute_signals(x, mode, surf, power, running, fuel, massp, thr_cmd[j], env, model, scr, (step0 + k + 1) * dt, rec[r])
-            r += 1
-    return kernel.OK, n_steps
 
 
 class Simulation:
@@ -166,7 +152,9 @@ class Simulation:
         self._failure_step(0.0)
 
     def _apply_loading(self, loading: Loading) -> LoadingCheck:
-        self._payload, self._fuel, self._cg_shift, self._massp = apply_loading(self.profile, self.model.mass, self._payload, self._fuel, self._cg_shift, loading)
+        self._payload, self._fuel, self._cg_shift, self._massp = apply_loading(
+            self.profile, self.model.mass, self._payload, self._fuel, self._cg_shift, loading
+        )
         if np.sum(self._fuel) > 0.0:
             self._running[:] = 1.0  # fuel back in the tanks: the engines relight
         return self.loading_check()
@@ -182,7 +170,9 @@ class Simulation:
             "fuel_kg": {t.name: float(kg) for t, kg in zip(self.profile.tanks, self._fuel)},
         }
 
-    def set_loading(self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None) -> LoadingCheck:
+    def set_loading(
+        self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None
+    ) -> LoadingCheck:
         """Change the loading now.  Impossible values raise :class:`LoadingError` and change
         nothing; out-of-limit (but possible) loadings are applied and reported."""
         return self._apply_loading(Loading(payload_kg or {}, fuel_kg or {}, cg_x_mac))
@@ -198,9 +188,21 @@ class Simulation:
                 raise ScenarioError(f"profile {self.profile.name!r} has no cruise condition: give the initial tas and alt, or trim = false")
             if not tas > 0.0:
                 raise ScenarioError(f"cannot trim at an initial true airspeed of {tas:g} m/s")
-            self.trim(TrimTarget(tas_mps=tas, alt_m=alt, gamma_rad=ic.gamma_rad, turn_rate_radps=ic.turn_rate_radps, bank_rad=ic.bank_rad, heading_rad=ic.heading_rad, flap_rad=ic.flap_rad, north_m=ic.north_m, east_m=ic.east_m))
+            self.trim(
+                TrimTarget(
+                    tas_mps=tas,
+                    alt_m=alt,
+                    gamma_rad=ic.gamma_rad,
+                    turn_rate_radps=ic.turn_rate_radps,
+                    bank_rad=ic.bank_rad,
+                    heading_rad=ic.heading_rad,
+                    flap_rad=ic.flap_rad,
+                    north_m=ic.north_m,
+                    east_m=ic.east_m,
+                )
+            )
             return
-        from sim_core.frames import dcm_body_from_ned
+        from sim_core.dynamics.frames import dcm_body_from_ned
 
         phi, theta, psi = ic.roll_rad, ic.pitch_rad, ic.heading_rad
         self._wind_at(ic.north_m, ic.east_m, alt)
@@ -216,7 +218,9 @@ class Simulation:
         self._lever[:] = ic.throttle
         self._settle_engines()
 
-    def _set_state(self, vb: np.ndarray, rates: np.ndarray, *, phi: float, theta: float, psi: float, north: float, east: float, alt: float) -> None:
+    def _set_state(
+        self, vb: np.ndarray, rates: np.ndarray, *, phi: float, theta: float, psi: float, north: float, east: float, alt: float
+    ) -> None:
         x = self._x
         x[VEL] = vb
         x[RATES] = rates
@@ -229,7 +233,7 @@ class Simulation:
 
     def _settle_engines(self) -> None:
         """Engines at the steady power of their levers (no spool transient at t = 0)."""
-        from sim_core import propulsion
+        from sim_core.aircraft import propulsion
 
         s = self._scr
         for i in range(self.n_engines):
@@ -240,13 +244,26 @@ class Simulation:
         """Trim at ``target`` with the current loading and environment (the wind at the target's
         position), and fly from there.  Refused while a failure holds a surface or a lever: the
         trim would move what cannot move."""
-        held = [f"{a.spec.id} {a.spec.mode}" for a in self.failures.active.values() if a.spec.mode in ("jam", "hardover", "float", "stuck_throttle")]
+        held = [
+            f"{a.spec.id} {a.spec.mode}"
+            for a in self.failures.active.values()
+            if a.spec.mode in ("jam", "hardover", "float", "stuck_throttle")
+        ]
         if held:
             raise SimError(f"cannot trim while {', '.join(held)} is active: clear it first (or fly it by hand)")
         self._wind_at(target.north_m, target.east_m, target.alt_m)
         res = trim(self.model, self._massp, self._env, self._running, target=target, stall_alpha_rad=self.profile.limits.stall_alpha_rad)
         x = res.state
-        self._set_state(x[VEL], x[RATES], phi=res.phi_rad, theta=res.theta_rad, psi=res.psi_rad, north=target.north_m, east=target.east_m, alt=target.alt_m)
+        self._set_state(
+            x[VEL],
+            x[RATES],
+            phi=res.phi_rad,
+            theta=res.theta_rad,
+            psi=res.psi_rad,
+            north=target.north_m,
+            east=target.east_m,
+            alt=target.alt_m,
+        )
         self._trim_surf[:] = (res.elevator_rad, res.aileron_rad, res.rudder_rad, res.flap_rad)
         self._surf[:] = self._trim_surf
         self._lever[: self.n_engines] = res.throttle
@@ -295,7 +312,9 @@ class Simulation:
             raise SimError(f"no input shape {shape!r}; shapes: {', '.join(SHAPES)}")
         if not (math.isfinite(amplitude) and math.isfinite(width_s) and math.isfinite(delay_s)) or width_s <= 0.0 or delay_s < 0.0:
             raise SimError("amplitude must be finite, width_s > 0 and delay_s >= 0")
-        si = ScriptedInput(control=control, shape=shape, start_s=self.time_s - self._input_t0 + delay_s, amplitude=amplitude, width_s=width_s)  # type: ignore[arg-type]
+        si = ScriptedInput(
+            control=control, shape=shape, start_s=self.time_s - self._input_t0 + delay_s, amplitude=amplitude, width_s=width_s
+        )  # type: ignore[arg-type]
         self._injected.append(si)
         return si
 
@@ -364,7 +383,14 @@ class Simulation:
 
     def disarm_failure(self, uid: int) -> None:
         a = self.failures.disarm(uid)
-        self._events.append({"kind": "failure_disarmed", "t_s": self.time_s, "failure": {"id": a.spec.id, "mode": a.spec.mode}, "text": f"{a.spec.describe()} disarmed"})
+        self._events.append(
+            {
+                "kind": "failure_disarmed",
+                "t_s": self.time_s,
+                "failure": {"id": a.spec.id, "mode": a.spec.mode},
+                "text": f"{a.spec.describe()} disarmed",
+            }
+        )
 
     def log_event(self, kind: str, text: str) -> None:
         """Note an event of the simulation (weather changes, gusts) with the current sim time."""
@@ -401,7 +427,7 @@ class Simulation:
 
     # --- weather -----------------------------------------------------------------------------
     def set_weather(self, spec: WeatherSpec) -> None:
-        """Replace the weather (validated already: :func:`~sim_core.weather.weather_from_mapping`)."""
+        """Replace the weather (validated already: :func:`~sim_core.environment.weather.weather_from_mapping`)."""
         self.weather.set_spec(spec)
         self.weather.trigger_gust(None)  # a held gust lasts until the weather changes
         self._base_wind[:] = 0.0  # the scenario's [environment] wind is part of the weather replaced
@@ -422,7 +448,7 @@ class Simulation:
         if self.mode == 0:
             phi, theta, psi = x[ATT], x[ATT + 1], x[ATT + 2]
         else:
-            from sim_core.frames import euler_from_quat
+            from sim_core.dynamics.frames import euler_from_quat
 
             phi, theta, psi = euler_from_quat(x[ATT], x[ATT + 1], x[ATT + 2], x[ATT + 3])
         wind, gust = self.weather.sample(
@@ -469,7 +495,7 @@ class Simulation:
         n_rec = n // record_every if record_every > 0 else 0
         rec = np.zeros((max(n_rec, 1), len(self.signal_names)))
         step0 = self._steps
-        run = _run if self.integrator == "rk4" else run_adaptive
+        run = loops.run_one if self.integrator == "rk4" else _adaptive()
         status, done = run(
             self._x, self.mode, self._surf, self._power, self._running, self._fuel, self._payload,
             self._cg_shift, self._massp, surf_cmd, thr_cmd, self._env, self.model, self.dt, n, step0,
@@ -501,7 +527,7 @@ class Simulation:
         names = self.signal_names
         rows: list[np.ndarray] = []
         row = np.zeros((1, len(names)))
-        run = _run if self.integrator == "rk4" else run_adaptive
+        run = loops.run_one if self.integrator == "rk4" else _adaptive()
         ix = self._index
         for k in range(n):
             j = min(k, surf_cmd.shape[0] - 1)
@@ -561,7 +587,7 @@ class Simulation:
 
     @property
     def state(self) -> np.ndarray:
-        """A copy of the rigid-body state vector (layout of :mod:`sim_core.state`)."""
+        """A copy of the rigid-body state vector (layout of :mod:`sim_core.dynamics.state`)."""
         return self._x.copy()
 
     def signal_vector(self) -> np.ndarray:
@@ -570,7 +596,21 @@ class Simulation:
         _, thr, pilot = self._commands(1)
         stuck = self._overrides["lever"][: thr.shape[1]] if hasattr(self, "_overrides") else np.full(thr.shape[1], np.nan)
         thr[0] = np.where(np.isnan(stuck), thr[0], stuck)
-        compute_signals(self._x, self.mode, self._surf, self._power, self._running, self._fuel, self._massp, thr[0], self._env, self.model, self._scr, self.time_s, out)
+        compute_signals(
+            self._x,
+            self.mode,
+            self._surf,
+            self._power,
+            self._running,
+            self._fuel,
+            self._massp,
+            thr[0],
+            self._env,
+            self.model,
+            self._scr,
+            self.time_s,
+            out,
+        )
         for k, name in enumerate(PILOT_INPUTS):
             out[self._index[name]] = pilot[0, k]
         out[self._index["throttle_cmd"]] = float(thr[0, 0]) if self.n_engines else 0.0
@@ -614,6 +654,13 @@ class Simulation:
             self.weather.restore(snap.weather)
         self._row = self.signal_vector()
         self._failure_step(0.0)
+
+
+def _adaptive():  # type: ignore[no-untyped-def]
+    """The adaptive integrator's loop (imported on first use: it brings scipy.integrate)."""
+    from sim_core.dynamics.adaptive import run_adaptive
+
+    return run_adaptive
 
 
 def _weather_summary(spec: WeatherSpec) -> str:

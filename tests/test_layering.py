@@ -6,7 +6,21 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-FORBIDDEN_IN_SIM_CORE = {"socket", "asyncio", "selectors", "threading", "multiprocessing", "concurrent", "textual", "plotext", "textual_plotext", "pygame", "xplane", "console", "ftelab"}
+FORBIDDEN_IN_SIM_CORE = {
+    "socket",
+    "asyncio",
+    "selectors",
+    "threading",
+    "multiprocessing",
+    "concurrent",
+    "textual",
+    "plotext",
+    "textual_plotext",
+    "pygame",
+    "xplane",
+    "console",
+    "ftelab",
+}
 
 
 def _imports(path: Path) -> set[str]:
@@ -28,20 +42,24 @@ def test_sim_core_is_pure() -> None:
         assert not bad, f"{path.relative_to(ROOT)} imports {sorted(bad)}"
 
 
-CONSOLE_SIM_CORE = {"sim_core.units", "sim_core.signals", "sim_core.wire"}
+CONSOLE_SIM_CORE = {"sim_core.units", "sim_core.signals"}
+CONSOLE_FTELAB = {"ftelab.client", "ftelab.wire"}
 
 
 def test_console_talks_only_through_the_wire() -> None:
-    """Oracle: design.md: console imports sim_core (signals, codec) and ftelab.client only."""
+    """Oracle: design.md: console imports sim_core's vocabulary (signals, units), the wire codec and
+    the client library (ftelab.client, ftelab.wire) only."""
     for path in (ROOT / "console").rglob("*.py"):
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("ftelab"):
-                assert node.module.startswith("ftelab.client"), f"{path}: imports {node.module}"
+                assert node.module in CONSOLE_FTELAB, f"{path}: imports {node.module}"
             if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("sim_core"):
                 assert node.module in CONSOLE_SIM_CORE, f"{path}: imports {node.module} (the engine)"
             if isinstance(node, ast.Import):
-                assert not any(a.name.startswith(("sim_core", "ftelab")) and a.name not in CONSOLE_SIM_CORE | {"ftelab.client"} for a in node.names), path
+                assert not any(
+                    a.name.startswith(("sim_core", "ftelab")) and a.name not in CONSOLE_SIM_CORE | CONSOLE_FTELAB for a in node.names
+                ), path
         assert "xplane" not in _imports(path), path
 
 
@@ -74,13 +92,18 @@ def test_protocol_docs_list_every_command() -> None:
     assert not missing, f"docs/protocol.md lacks {missing}"
 
 
-def test_no_unused_or_undefined_names() -> None:
-    """Oracle: pyflakes (through ruff): no unused imports or variables, no undefined names."""
+LINTED = ("sim_core", "ftelab", "console", "xplane", "tests", "benchmarks", "tools")
+
+
+def test_lint_and_format() -> None:
+    """Oracle: ruff (pyflakes, import order, the 140-column line length of pyproject.toml) finds
+    nothing, and ``ruff format`` would change nothing."""
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-m", "ruff", "check", "--no-cache", "sim_core", "ftelab", "console", "xplane", "tests", "benchmarks", "tools"], cwd=ROOT, capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    for args in (["check", "--no-cache"], ["format", "--check", "--no-cache"]):
+        proc = subprocess.run([sys.executable, "-m", "ruff", *args, *LINTED], cwd=ROOT, capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
 def test_the_console_process_never_loads_the_engine() -> None:
@@ -89,6 +112,7 @@ def test_the_console_process_never_loads_the_engine() -> None:
     import subprocess
     import sys
 
-    code = "import console.app, sys; print(sorted(m for m in sys.modules if m in {'numba', 'scipy', 'sim_core.simulation', 'sim_core.eom', 'ftelab.daemon', 'ftelab.headless'}))"
+    engine = {"numba", "scipy", "sim_core.simulation", "sim_core.dynamics.eom", "ftelab.daemon", "ftelab.headless"}
+    code = f"import console.app, sys; print(sorted(m for m in sys.modules if m in {engine!r}))"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]"

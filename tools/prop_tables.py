@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import sys
 
-from sim_core.atmosphere import RHO_SL, air
+from sim_core.environment.atmosphere import RHO_SL, air
 from sim_core.units import M_PER_FT, N_PER_LBF, W_PER_HP
 
 ALT_FT = [0.0, 5000.0, 10000.0, 15000.0, 20000.0, 25000.0]

@@ -232,7 +232,7 @@ class Catalogue:
 
     # ------------------------------------------------------------------------------ weather
     def weather_writes(self, weather_map: Mapping[str, Any], *, ground_msl_m: float = 0.0) -> Writes:
-        """DREFs for a weather map as ``sim_core.weather.weather_to_mapping`` writes it (SI keys).
+        """DREFs for a weather map as ``sim_core.environment.weather.weather_to_mapping`` writes it (SI keys).
         ``ground_msl_m`` is the terrain under the aircraft: the surface wind (20 ft AGL) is placed
         there."""
         return weather_writes(self.weather, weather_map, version=self.version, ground_msl_m=ground_msl_m)

@@ -12,7 +12,7 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any, NoReturn
 
-from sim_core.failures import INSTRUMENT_MODES, SURFACE_IDS, TRIM_SURFACES
+from sim_core.failures.catalogue import INSTRUMENT_MODES, SURFACE_IDS, TRIM_SURFACES
 from sim_core.signals import ENGINE_SIGNALS, SIGNALS
 from xplane import facts as xfacts
 from xplane.errors import XPlaneError
@@ -21,7 +21,7 @@ from xplane.xpunits import Conversion, conversion, identity
 SIGNAL_UNITS: dict[str, str] = {s.name: s.unit for s in SIGNALS} | {s.name: s.unit for s in ENGINE_SIGNALS}
 """Every signal name (per-engine ones as their ``{i}`` template) -> its SI unit."""
 
-# The failure ids and modes sim_core.failures.catalogue offers (engines and split surfaces are
+# The failure ids and modes sim_core.failures.catalogue.catalogue offers (engines and split surfaces are
 # literal there; the test suite cross-checks this table against a real profile's catalogue).
 ENGINE_ID = "engine.{n}"
 ENGINE_MODES = ("flameout", "power_loss", "stuck_throttle")

@@ -184,7 +184,11 @@ _FACTS: list[Fact] = [
     ),
     Fact(
         "visual_mirror_surfaces",
-        (("aileron_rad", "sim/flightmodel/controls/lail1def", -1.0), ("elevator_rad", "sim/flightmodel/controls/hstab2_elv1def", 1.0), ("flap_rad", "sim/flightmodel/controls/wing1r_fla1def", 1.0)),
+        (
+            ("aileron_rad", "sim/flightmodel/controls/lail1def", -1.0),
+            ("elevator_rad", "sim/flightmodel/controls/hstab2_elv1def", 1.0),
+            ("flap_rad", "sim/flightmodel/controls/wing1r_fla1def", 1.0),
+        ),
         "UNVERIFIED",
         "the flightmodel/controls naming pattern of the catalogue's rail1def / hstab1_elv1def / wing1l_fla1def",
         "the other side's surface datarefs for the visual-mode animation, with the sign relative to the catalogue's side",
@@ -194,7 +198,8 @@ _FACTS: list[Fact] = [
         "-deg",
         "UNVERIFIED",
         "xplane-udp.md section 5.3: 'hpath + beta = psi', so X-Plane's beta is psi - hpath",
-        "position/beta is degrees, heading minus flown path; ours is asin(v/V), + with the path right of the nose (path minus heading), hence '-deg'",
+        "position/beta is degrees, heading minus flown path; ours is asin(v/V), "
+        "+ with the path right of the nose (path minus heading), hence '-deg'",
     ),
     Fact(
         "acf_axis_velocity_earth_relative",

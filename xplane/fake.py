@@ -18,7 +18,7 @@ What it emulates (the research note's section 9):
 * **DREF**: applied to the store when the dataref exists and is writable in that version (the
   catalogue's flags), else ignored (logged); never answered.  Failure datarefs (6 = failed) become
   ``sim.fail`` (the reverse of the catalogue's failure writes), weather datarefs a
-  :class:`~sim_core.weather.WeatherSpec` at the next frame (XP10/11 layers or the XP12 region
+  :class:`~sim_core.environment.weather.WeatherSpec` at the next frame (XP10/11 layers or the XP12 region
   arrays), loading datarefs ``sim.set_loading`` (fuel per tank, the payload spread over the
   stations in proportion, the CG offset), the yoke and throttle ratios the pilot inputs.
 * **VEHX** (p = 0): the pose is set and ``override_planepath[0]`` = 1, which freezes the flight
@@ -49,13 +49,21 @@ import socket
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from sim_core.environment import Environment, WGS84_A, WGS84_F
+from sim_core.analysis.trim import TrimTarget
+from sim_core.environment.earth import north_east_from_lat_lon
+from sim_core.environment.vector import Environment
+from sim_core.environment.weather import (
+    ISA_DEV_RANGE_K,
+    QNH_RANGE_PA,
+    VISIBILITY_RANGE_M,
+    WeatherSpec,
+    weather_from_mapping,
+    weather_to_mapping,
+)
+from sim_core.environment.wind import ALT_RANGE_M, SURFACE_REF_AGL_M
 from sim_core.errors import DivergenceError, SimError
 from sim_core.scenario import Scenario
 from sim_core.simulation import Simulation
-from sim_core.trim import TrimTarget
-from sim_core.weather import ISA_DEV_RANGE_K, QNH_RANGE_PA, VISIBILITY_RANGE_M, WeatherSpec, weather_from_mapping, weather_to_mapping
-from sim_core.wind import ALT_RANGE_M, SURFACE_REF_AGL_M
 from xplane import facts
 from xplane.catalogue import load_catalogue
 from xplane.catalogue_schema import ENGINE_ID
@@ -708,13 +716,7 @@ class FakeXPlane:
             return
         lat, lon, ele, psi, _theta, _phi = self._pose
         sim, env = self.sim, self.sim.scenario.environment
-        lat0 = env.origin_lat_rad
-        e2 = WGS84_F * (2.0 - WGS84_F)
-        s2 = math.sin(lat0) ** 2
-        rn = WGS84_A / math.sqrt(1.0 - e2 * s2)
-        rm = WGS84_A * (1.0 - e2) / (1.0 - e2 * s2) ** 1.5
-        north = (math.radians(lat) - lat0) * rm
-        east = (math.radians(lon) - env.origin_lon_rad) * rn * max(math.cos(lat0), 1e-9)
+        north, east = north_east_from_lat_lon(env.origin_lat_rad, env.origin_lon_rad, math.radians(lat), math.radians(lon))
         try:
             sim.trim(
                 TrimTarget(

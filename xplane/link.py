@@ -33,7 +33,7 @@ read them back, and drive it as a visual system.
 Derived signals (the catalogues' ``[unmapped]`` reasons): ``eas_mps``, ``qbar_pa`` from the true
 airspeed and density; ``track_rad``, ``gamma_rad`` from X-Plane's local velocity (aux
 ``local_v[xyz]_mps``); ``north_m``/``east_m`` from lat/lon when a reference origin is given (the
-same WGS-84 local tangent plane as ``sim_core.outputs``).  ``values["n_engines"]`` is X-Plane's
+same WGS-84 local tangent plane as ``sim_core.dynamics.outputs``).  ``values["n_engines"]`` is X-Plane's
 engine count (``acf_num_engines``).
 """
 
@@ -50,7 +50,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from sim_core.environment import WGS84_A, WGS84_F
+from sim_core.environment.earth import north_east_from_lat_lon
 from xplane import facts
 from xplane.catalogue import Catalogue, load_catalogue
 from xplane.codec import Decoder, decode, encode
@@ -535,12 +535,7 @@ class XPlaneLink:
                 v["gamma_rad"] = math.atan2(vy, math.hypot(vx, vz))
         if self._origin is not None and "lat_deg" in v and "lon_deg" in v:
             lat0, lon0 = math.radians(self._origin[0]), math.radians(self._origin[1])
-            e2 = WGS84_F * (2.0 - WGS84_F)
-            s2 = math.sin(lat0) ** 2
-            rn = WGS84_A / math.sqrt(1.0 - e2 * s2)
-            rm = WGS84_A * (1.0 - e2) / (1.0 - e2 * s2) ** 1.5
-            v["north_m"] = (math.radians(v["lat_deg"]) - lat0) * rm
-            v["east_m"] = (math.radians(v["lon_deg"]) - lon0) * rn * max(math.cos(lat0), 1e-9)
+            v["north_m"], v["east_m"] = north_east_from_lat_lon(lat0, lon0, math.radians(v["lat_deg"]), math.radians(v["lon_deg"]))
 
     async def _monitor(self) -> None:
         """Stale detection and re-subscription (see the module docstring)."""
@@ -610,7 +605,9 @@ class XPlaneLink:
                 temps.append(idx)
                 self._queue(RrefRequest(freq_hz=CONFIRM_HZ, index=idx, dataref=path))
             self._confirms.setdefault(idx, []).append(c)
-        deadline = t0 + timeout_s + self._batch_gap_s * (len(self._pending) // max(1, self._batch_n)) + DREF_GAP_S * (len(drefs) // DREF_BURST)
+        deadline = (
+            t0 + timeout_s + self._batch_gap_s * (len(self._pending) // max(1, self._batch_n)) + DREF_GAP_S * (len(drefs) // DREF_BURST)
+        )
         try:
             for attempt in range(1 + DREF_RETRIES):
                 while time.monotonic() < deadline and not all(c.ok for c in pending.values()):

@@ -1,6 +1,6 @@
 """Weather into X-Plane: the weather part of a dataref catalogue (which datarefs, their units, how
 our categories map onto X-Plane's scales) and :func:`weather_writes`, which turns the daemon's
-weather map (``sim_core.weather.weather_to_mapping``: SI keys) into DREFs.
+weather map (``sim_core.environment.weather.weather_to_mapping``: SI keys) into DREFs.
 
 XP10/11 have three wind layers (``sim/weather/wind_*[0..2]``) and three cloud layers; XP12 writes
 the 13-level ``sim/weather/region/*`` arrays.  Our surface wind (20 ft AGL) becomes X-Plane's
@@ -17,7 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from sim_core.wind import SURFACE_REF_AGL_M
+from sim_core.environment.wind import SURFACE_REF_AGL_M
 from xplane.catalogue_schema import Reader, check_path, parse_unit
 from xplane.errors import XPlaneError
 from xplane.xpunits import Conversion

@@ -328,11 +328,18 @@ class EnvironmentPanel(Vertical):
                 self._filled.vis_unit = new
                 self._filled.visibility = wf.fmt(float(self._filled.visibility or "0") * wf.VIS_UNITS[old] / wf.VIS_UNITS[new], 3)
 
+    def _cancel_preview(self) -> None:
+        """Drop a pending or running preview: its verdict would be about a form that a newer check
+        (an apply, a refusal) has answered already."""
+        if self._preview_timer is not None:
+            self._preview_timer.stop()
+            self._preview_timer = None
+        self.workers.cancel_group(self, "weather-preview")
+
     def _edited(self) -> None:
         if self._filling:
             return
-        if self._preview_timer is not None:
-            self._preview_timer.stop()
+        self._cancel_preview()
         if self.modified:
             self.check = ("busy", "checking…")
             self._preview_timer = self.set_timer(PREVIEW_DELAY_S, self.preview)
@@ -444,6 +451,7 @@ class EnvironmentPanel(Vertical):
         self.run_worker(self._apply, group="weather-apply", exclusive=True, exit_on_error=False)
 
     async def _apply(self) -> None:
+        self._cancel_preview()  # the apply's own verdict (applied or refused) is the one shown
         if self.daemon_weather is None or not self.offered:
             self.app.notify("No weather from the daemon yet: nothing to apply.", severity="warning")
             return

@@ -101,8 +101,6 @@ def param_range(p: dict[str, Any]) -> tuple[float, float]:
     return (min(lo, hi), max(lo, hi))
 
 
-
-
 def _time(text: str, what: str) -> float:
     v = parse_number(text, what)
     if not 0.0 <= v <= MAX_TIME_S:
@@ -311,4 +309,3 @@ class ScheduleDialog(SubmitDialog):
             fields=fields,
             now_s=self.now_s,
         )
-

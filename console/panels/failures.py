@@ -163,7 +163,9 @@ class FailuresPanel(Horizontal):
             self.poll()
 
     def poll(self) -> None:
-        self.run_worker(self._poll, group="failures-poll", exclusive=True, exit_on_error=False)  # the function: a cancelled worker leaves no coroutine unawaited
+        self.run_worker(
+            self._poll, group="failures-poll", exclusive=True, exit_on_error=False
+        )  # the function: a cancelled worker leaves no coroutine unawaited
 
     async def _poll(self) -> None:
         try:

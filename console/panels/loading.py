@@ -9,7 +9,6 @@ confirmation here.
 from __future__ import annotations
 
 import functools
-
 import math
 from typing import Any, Awaitable, Callable
 

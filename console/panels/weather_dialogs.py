@@ -23,8 +23,6 @@ STORM_OUTFLOW_MPS = (0.0, 60.0)
 STORM_AHEAD_M = (0.0, 100_000.0)
 
 
-
-
 def gust_arguments(amplitude: str, amp_unit: str, length: str, len_unit: str, axis: str, shape: str) -> dict[str, Any]:
     """The ``gust`` arguments (SI) from the dialog's texts; ValueError names the bad field."""
     amp = parse_number(amplitude, "amplitude") * SPEED_UNITS[amp_unit]
@@ -159,7 +157,8 @@ class StormDialog(_FormDialog):
             yield self.row("Peak outflow", Input("40", compact=True, id="outflow"), Label("kt", classes="unit"), kind="size")
             yield Static("", id="error")
             yield Label(
-                f"The aircraft is at north {self._north / M_PER_NMI:.2f} nm, east {self._east / M_PER_NMI:.2f} nm.\nenter or ctrl+s places it, escape cancels.",
+                f"The aircraft is at north {self._north / M_PER_NMI:.2f} nm, east "
+                f"{self._east / M_PER_NMI:.2f} nm.\nenter or ctrl+s places it, escape cancels.",
                 classes="hint",
             )
             yield self.buttons("Place")

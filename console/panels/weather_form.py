@@ -152,8 +152,6 @@ class Ranges:
         return tuple(c) if isinstance(c, list) and c else default
 
 
-
-
 def _rows(rows: list[Row], what: str) -> list[tuple[int, Row]]:
     """The rows with something in them (a row left wholly blank is ignored), numbered from 1."""
     out = []
@@ -209,7 +207,8 @@ def weather_from_form(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
         ranges.check("layers[].speed", speed, MPS_PER_KT, "kt", f"wind layer {i} speed")
         if last is not None and not alt > last[1]:
             raise ValueError(
-                f"wind layers out of order: layer {i} at {alt:g} ft is not above layer {last[0]} at {last[1]:g} ft (altitudes must increase)"
+                f"wind layers out of order: layer {i} at {alt:g} ft is not above "
+                f"layer {last[0]} at {last[1]:g} ft (altitudes must increase)"
             )
         last = (i, alt)
         layers.append({"alt_ft": alt, "from_deg": wfrom, "speed_kt": speed})

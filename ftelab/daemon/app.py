@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ftelab import __version__
+from ftelab import __version__, wire
 from ftelab.daemon import commands
 from ftelab.daemon.controls import ControlInputs
 from ftelab.daemon.pacing import Pacer
@@ -21,7 +21,6 @@ from ftelab.daemon.recorder import DaemonRecorder
 from ftelab.daemon.session import Session
 from ftelab.daemon.sources import SourceStopped, StateSource
 from ftelab.paths import ensure_private_dir
-from sim_core import wire
 from sim_core.errors import SimError
 from sim_core.units import DEG_PER_RAD, MPS_PER_KT
 
@@ -261,9 +260,18 @@ class Daemon:
         lim = limits()
         s = dict(zip(self.source.signal_names, self.source.current().tolist()))
         checks = (
-            ("overspeed", s["cas_mps"] > lim["vne_mps"], f"CAS {s['cas_mps'] / MPS_PER_KT:.0f} kt above Vne {lim['vne_mps'] / MPS_PER_KT:.0f} kt"),
+            (
+                "overspeed",
+                s["cas_mps"] > lim["vne_mps"],
+                f"CAS {s['cas_mps'] / MPS_PER_KT:.0f} kt above Vne {lim['vne_mps'] / MPS_PER_KT:.0f} kt",
+            ),
             ("mach", s["mach"] > lim["mmo"], f"Mach {s['mach']:.2f} above Mmo {lim['mmo']:.2f}"),
-            ("stall", s["alpha_rad"] > lim["stall_alpha_rad"], f"angle of attack {s['alpha_rad'] * DEG_PER_RAD:.1f} deg beyond the stall angle {lim['stall_alpha_rad'] * DEG_PER_RAD:.1f} deg"),
+            (
+                "stall",
+                s["alpha_rad"] > lim["stall_alpha_rad"],
+                f"angle of attack {s['alpha_rad'] * DEG_PER_RAD:.1f} deg beyond "
+                f"the stall angle {lim['stall_alpha_rad'] * DEG_PER_RAD:.1f} deg",
+            ),
         )
         for alarm_id, exceeded, message in checks:
             if exceeded and alarm_id not in self.alarms:
@@ -395,7 +403,15 @@ class Daemon:
         return event
 
     def raise_alarm(self, alarm_id: str, severity: str, message: str) -> None:
-        alarm = {"type": "alarm", "id": alarm_id, "severity": severity, "message": message, "active": True, "t_s": self.source.time_s(), "wall_s": time.time()}
+        alarm = {
+            "type": "alarm",
+            "id": alarm_id,
+            "severity": severity,
+            "message": message,
+            "active": True,
+            "t_s": self.source.time_s(),
+            "wall_s": time.time(),
+        }
         self.alarms[alarm_id] = alarm
         for s in self.sessions:
             if s.want_alarms:
@@ -424,7 +440,13 @@ class Daemon:
             stamp = time.strftime("%Y%m%d-%H%M%S")
             name = self.source.describe().get("profile", {}).get("name", self.source.kind)
             path = self.record_dir / f"{name}-{stamp}.csv"
-        meta = {"command": "ftelab daemon", "catalogue": self.source.describe(), "dt_s": self.source.dt, "rate_hz": 1.0 / (every * self.source.dt), "t_start_s": self.source.time_s()}
+        meta = {
+            "command": "ftelab daemon",
+            "catalogue": self.source.describe(),
+            "dt_s": self.source.dt,
+            "rate_hz": 1.0 / (every * self.source.dt),
+            "t_start_s": self.source.time_s(),
+        }
         try:
             self.recorder = DaemonRecorder(path, self.source.signal_names, every=every, meta=meta)
         except OSError as exc:
@@ -451,7 +473,13 @@ class Daemon:
         return cat
 
     def welcome(self, session: Session) -> dict[str, Any]:
-        return {"type": "welcome", "protocol": wire.PROTOCOL_VERSION, "role": session.role, "daemon": __version__, "catalogue": self.catalogue()}
+        return {
+            "type": "welcome",
+            "protocol": wire.PROTOCOL_VERSION,
+            "role": session.role,
+            "daemon": __version__,
+            "catalogue": self.catalogue(),
+        }
 
     def status(self) -> dict[str, Any]:
         rec = self.recorder
@@ -463,7 +491,17 @@ class Daemon:
             "description": self.describe_source(),
             "pacing": self.pacer.summary(),
             "recording": {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0},
-            "clients": [{"name": s.label, "role": s.role, "frames_hz": s.frames_hz, "frames_sent": s.frames_sent, "frames_dropped": s.frames_dropped} for s in self.sessions if s.greeted],
+            "clients": [
+                {
+                    "name": s.label,
+                    "role": s.role,
+                    "frames_hz": s.frames_hz,
+                    "frames_sent": s.frames_sent,
+                    "frames_dropped": s.frames_dropped,
+                }
+                for s in self.sessions
+                if s.greeted
+            ],
             "alarms": self.active_alarms(),
             "snapshots": sorted(self.snapshots),
             "controls_source": self.controls.effective()[1],

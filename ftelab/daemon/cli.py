@@ -16,7 +16,8 @@ def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "daemon",
         help="run the simulation daemon (real-time loop, socket for consoles and ftelab ctl)",
-        description="Fly PROFILE in real time (trimmed at its cruise condition unless the scenario says otherwise) and serve it on a local socket to consoles, 'ftelab ctl' and scripts.",
+        description="Fly PROFILE in real time (trimmed at its cruise condition unless the scenario says otherwise) "
+        "and serve it on a local socket to consoles, 'ftelab ctl' and scripts.",
     )
     p.add_argument("profile", nargs="?", default="f16", metavar="PROFILE", help="profile path or bundled name (default f16)")
     p.add_argument("--scenario", metavar="FILE.toml", help="scenario file")
@@ -33,7 +34,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--joystick-map", metavar="FILE.toml", help="joystick axis/button mapping (see docs/joystick.md)")
     p.add_argument("--no-joystick", action="store_true", help="do not look for joysticks")
     x = p.add_argument_group("X-Plane (docs/xplane.md)")
-    x.add_argument("--source", choices=("engine", "xplane"), default="engine", help="who flies: our equations (default) or X-Plane's own flight model")
+    x.add_argument(
+        "--source", choices=("engine", "xplane"), default="engine", help="who flies: our equations (default) or X-Plane's own flight model"
+    )
     x.add_argument("--visual", choices=("xplane",), help="stream our aircraft to X-Plane, which only draws (its physics off)")
     x.add_argument("--host", metavar="HOST", help="X-Plane's address (default: found by its beacon)")
     x.add_argument("--port", type=int, metavar="PORT", help="X-Plane's UDP port (default 49000 with --host)")
@@ -89,7 +92,15 @@ def cmd_daemon(args: argparse.Namespace) -> int:
 
         joystick = JoystickInput.create(Path(args.joystick_map) if args.joystick_map else None)
     path = socket_path(args.socket)
-    daemon = Daemon(source, socket_path=path, frame_hz=args.frame_rate, tcp_port=args.tcp_port, tcp_token=args.tcp_token, record_dir=Path(args.record_dir), joystick=joystick)
+    daemon = Daemon(
+        source,
+        socket_path=path,
+        frame_hz=args.frame_rate,
+        tcp_port=args.tcp_port,
+        tcp_token=args.tcp_token,
+        record_dir=Path(args.record_dir),
+        joystick=joystick,
+    )
     if args.frozen:
         daemon.pacer.running = False
     if scale != 1.0:
@@ -105,7 +116,11 @@ def cmd_daemon(args: argparse.Namespace) -> int:
 
         try:
             if args.source == "xplane":
-                print(f"ftelab daemon: looking for X-Plane{f' at {args.host}:{port}' if args.host else ' (beacon)'} ...", file=sys.stderr, flush=True)
+                print(
+                    f"ftelab daemon: looking for X-Plane{f' at {args.host}:{port}' if args.host else ' (beacon)'} ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
                 await source.start(timeout_s=args.xplane_timeout)
                 source.attach(daemon)
             if visual is not None:
@@ -119,7 +134,14 @@ def cmd_daemon(args: argparse.Namespace) -> int:
             return 1
         if args.record:
             daemon.start_recording(None, None)
-        log.info("serving %s on %s (%s, frames %g Hz%s)", daemon.describe_source(), path, source.kind, args.frame_rate, f", TCP 127.0.0.1:{args.tcp_port}" if args.tcp_port else "")
+        log.info(
+            "serving %s on %s (%s, frames %g Hz%s)",
+            daemon.describe_source(),
+            path,
+            source.kind,
+            args.frame_rate,
+            f", TCP 127.0.0.1:{args.tcp_port}" if args.tcp_port else "",
+        )
         print(f"ftelab daemon: {daemon.describe_source()} on {path}; stop with Ctrl-C", file=sys.stderr, flush=True)
         return await daemon.serve()
 

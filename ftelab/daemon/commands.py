@@ -13,14 +13,14 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable
 
-from sim_core import wire
+from ftelab import wire
 
 if TYPE_CHECKING:
     from ftelab.daemon.app import Daemon
 
 
 class CommandError(Exception):
-    """A command refused: an error code of :mod:`sim_core.wire` and a message for people."""
+    """A command refused: an error code of :mod:`ftelab.wire` and a message for people."""
 
     def __init__(self, code: str, message: str) -> None:
         super().__init__(message)
@@ -70,7 +70,9 @@ class CommandSpec:
 REGISTRY: dict[str, CommandSpec] = {}
 
 
-def command(name: str, help: str, *args: Arg, role: str = "instructor", needs: str | None = None) -> Callable[[Callable[..., dict[str, Any]]], Callable[..., dict[str, Any]]]:
+def command(
+    name: str, help: str, *args: Arg, role: str = "instructor", needs: str | None = None
+) -> Callable[[Callable[..., dict[str, Any]]], Callable[..., dict[str, Any]]]:
     """Register a command handler ``fn(daemon, args) -> result``."""
 
     def register(fn: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:

@@ -10,11 +10,11 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ftelab import wire
 from ftelab.daemon.commands import Arg, CommandError, command
-from sim_core import wire
+from sim_core.analysis.trim import TrimTarget
 from sim_core.errors import LoadingError, SimError, TrimError
 from sim_core.scenario import CONTROLS, SHAPES
-from sim_core.trim import TrimTarget
 
 if TYPE_CHECKING:
     from ftelab.daemon.app import Daemon
@@ -27,7 +27,11 @@ def _engine(d: "Daemon") -> Any:
 
 
 # ---------------------------------------------------------------- observation
-@command("status", "run state, time, pacing, recording, clients, alarms, snapshots, loading (payload per station, fuel per tank, mass, CG)", role="observer")
+@command(
+    "status",
+    "run state, time, pacing, recording, clients, alarms, snapshots, loading (payload per station, fuel per tank, mass, CG)",
+    role="observer",
+)
 def status(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     return d.status()
 
@@ -52,13 +56,17 @@ def freeze(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
 @command("run", "restart the clock", needs="step")
 def run(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     if "sim_stopped" in d.alarms:
-        raise CommandError(wire.UNAVAILABLE, f"the simulation stopped ({d.alarms['sim_stopped']['message']}); reset, recall a snapshot or trim first")
+        raise CommandError(
+            wire.UNAVAILABLE, f"the simulation stopped ({d.alarms['sim_stopped']['message']}); reset, recall a snapshot or trim first"
+        )
     d.pacer.running = True
     d.discontinuity()
     return {"state": d.run_state(), "t_s": d.source.time_s()}
 
 
-@command("step", "advance N physics steps while frozen", Arg("n", "integer", "number of steps", required=True, lo=1, hi=1_000_000), needs="step")
+@command(
+    "step", "advance N physics steps while frozen", Arg("n", "integer", "number of steps", required=True, lo=1, hi=1_000_000), needs="step"
+)
 def step(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     if d.pacer.running:
         raise CommandError(wire.UNAVAILABLE, "step needs the clock frozen: freeze first")
@@ -214,7 +222,13 @@ def loading(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
         check = src.preview_loading(**kw)
     except LoadingError as exc:
         raise CommandError(wire.BAD_ARGS, str(exc)) from None
-    result = {"mass_kg": check.mass_kg, "cg_x_mac": check.cg_x_mac, "fuel_kg": check.fuel_kg, "violations": list(check.violations), "applied": False}
+    result = {
+        "mass_kg": check.mass_kg,
+        "cg_x_mac": check.cg_x_mac,
+        "fuel_kg": check.fuel_kg,
+        "violations": list(check.violations),
+        "applied": False,
+    }
     if a.get("preview"):
         return result
     if check.violations and not a.get("confirm"):
@@ -283,7 +297,9 @@ def trim_surfaces(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
 )
 def manoeuvre(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     try:
-        si = _engine(d).sim.inject_input(a["control"], a["shape"], a["amplitude"], width_s=a.get("width_s", 1.0), delay_s=a.get("delay_s", 0.0))
+        si = _engine(d).sim.inject_input(
+            a["control"], a["shape"], a["amplitude"], width_s=a.get("width_s", 1.0), delay_s=a.get("delay_s", 0.0)
+        )
     except SimError as exc:
         raise CommandError(wire.BAD_ARGS, str(exc)) from None
     return {"control": si.control, "shape": si.shape, "amplitude": si.amplitude, "width_s": si.width_s, "starts_at_t_s": si.start_s}

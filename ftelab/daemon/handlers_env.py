@@ -9,14 +9,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from ftelab import wire
 from ftelab.daemon.commands import Arg, CommandError, command
 from ftelab.paths import user_weather_presets
-from sim_core import wire
+from sim_core.environment.gust import CosineGust
+from sim_core.environment.microburst import Microburst
+from sim_core.environment.weather import load_presets, presets, save_preset, weather_from_mapping, weather_to_mapping
 from sim_core.errors import SimError
-from sim_core.failures import CROSSING_SIGNALS
-from sim_core.gust import CosineGust
-from sim_core.microburst import Microburst
-from sim_core.weather import load_presets, presets, save_preset, weather_from_mapping, weather_to_mapping
+from sim_core.failures.catalogue import CROSSING_SIGNALS
 
 if TYPE_CHECKING:
     from ftelab.daemon.app import Daemon
@@ -50,7 +50,12 @@ def _sim_error(exc: SimError) -> CommandError:
 
 
 # ---------------------------------------------------------------- failures
-@command("fail", "arm a failure: now, at a time, after a delay, on a crossing or at random; until a time or for a duration", *FAILURE_ARGS, needs="failures")
+@command(
+    "fail",
+    "arm a failure: now, at a time, after a delay, on a crossing or at random; until a time or for a duration",
+    *FAILURE_ARGS,
+    needs="failures",
+)
 def fail(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     try:
         return _src(d).fail(dict(a))
@@ -58,7 +63,12 @@ def fail(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
         raise _sim_error(exc) from None
 
 
-@command("failure_clear", "end the active failure of an id (and disarm its armed ones)", Arg("id", "string", "failure id", required=True), needs="failures")
+@command(
+    "failure_clear",
+    "end the active failure of an id (and disarm its armed ones)",
+    Arg("id", "string", "failure id", required=True),
+    needs="failures",
+)
 def failure_clear(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     try:
         return _src(d).clear_failure(a["id"])
@@ -71,7 +81,12 @@ def failure_clear_all(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     return _src(d).clear_failure(None)
 
 
-@command("failure_disarm", "disarm one armed failure by its number", Arg("uid", "integer", "its number (from failures)", required=True, lo=1), needs="failures")
+@command(
+    "failure_disarm",
+    "disarm one armed failure by its number",
+    Arg("uid", "integer", "its number (from failures)", required=True, lo=1),
+    needs="failures",
+)
 def failure_disarm(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     try:
         return _src(d).disarm_failure(a["uid"])
@@ -119,7 +134,9 @@ def weather_get(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     return {**_src(d).weather_state(), "presets": sorted(_presets())}
 
 
-@command("weather_preset", "apply a named preset (bundled or your own)", Arg("name", "string", "preset name", required=True), needs="weather")
+@command(
+    "weather_preset", "apply a named preset (bundled or your own)", Arg("name", "string", "preset name", required=True), needs="weather"
+)
 def weather_preset(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     known = _presets()
     if a["name"] not in known:
@@ -129,7 +146,12 @@ def weather_preset(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     return {"name": a["name"], "weather": weather_to_mapping(spec)}
 
 
-@command("weather_save", "save the weather now as your own preset", Arg("name", "string", "preset name (letters, digits, _ and -)", required=True), needs="weather")
+@command(
+    "weather_save",
+    "save the weather now as your own preset",
+    Arg("name", "string", "preset name (letters, digits, _ and -)", required=True),
+    needs="weather",
+)
 def weather_save(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
     name = a["name"]
     if not all(c.isalnum() or c in "_-" for c in name):

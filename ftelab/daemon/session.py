@@ -14,7 +14,7 @@ import logging
 import time
 from typing import TYPE_CHECKING, Any
 
-from sim_core import wire
+from ftelab import wire
 
 if TYPE_CHECKING:
     from ftelab.daemon.app import Daemon
@@ -192,7 +192,13 @@ class Session:
             self._bad(wire.BAD_MESSAGE, "hello was already received")
             return
         if msg["protocol"] != wire.PROTOCOL_VERSION:
-            self.send({"type": "error", "code": wire.BAD_VERSION, "message": f"this daemon speaks protocol {wire.PROTOCOL_VERSION}, not {msg['protocol']}"})
+            self.send(
+                {
+                    "type": "error",
+                    "code": wire.BAD_VERSION,
+                    "message": f"this daemon speaks protocol {wire.PROTOCOL_VERSION}, not {msg['protocol']}",
+                }
+            )
             self.close("protocol version mismatch")
             return
         if self.transport == "tcp" and msg.get("token") != self.daemon.tcp_token:

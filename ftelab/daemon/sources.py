@@ -14,18 +14,18 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from sim_core.aircraft.loading import LoadingCheck
+from sim_core.analysis.trim import TrimResult, TrimTarget
+from sim_core.environment.gust import CosineGust
+from sim_core.environment.microburst import Microburst
+from sim_core.environment.weather import WeatherSpec, weather_to_mapping
+from sim_core.environment.weather import catalogue as weather_catalogue
+from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import DivergenceError, SimError
+from sim_core.failures.catalogue import CROSSING_SIGNALS, TRIGGER_KEYS, catalogue_entries
 from sim_core.scenario import Scenario
 from sim_core.signals import signal_table
-from sim_core.loading import LoadingCheck
 from sim_core.simulation import Simulation, Snapshot
-from sim_core.failures import CROSSING_SIGNALS, TRIGGER_KEYS, catalogue_entries
-from sim_core.gust import CosineGust
-from sim_core.microburst import Microburst
-from sim_core.trim import TrimResult, TrimTarget
-from sim_core.weather import WeatherSpec, weather_to_mapping
-from sim_core.weather import presets as weather_presets
-from sim_core.weather import catalogue as weather_catalogue
 
 
 class SourceStopped(Exception):
@@ -52,7 +52,9 @@ class StateSource(Protocol):
     def describe(self) -> dict[str, Any]: ...
 
 
-ENGINE_CAPABILITIES = frozenset({"step", "reset", "trim", "reposition", "snapshot", "loading", "controls", "manoeuvre", "failures", "weather"})
+ENGINE_CAPABILITIES = frozenset(
+    {"step", "reset", "trim", "reposition", "snapshot", "loading", "controls", "manoeuvre", "failures", "weather"}
+)
 
 
 class EngineSource:
@@ -130,7 +132,7 @@ class EngineSource:
 
     # --- failures and weather ----------------------------------------------------------------
     def fail(self, spec: dict[str, Any]) -> dict[str, Any]:
-        """Arm a failure given as a plain map (:func:`sim_core.failures.failure_from_mapping`)."""
+        """Arm a failure given as a plain map (:func:`sim_core.failures.catalogue.failure_from_mapping`)."""
         uid = self.sim.fail(spec)
         self.refresh()
         return {"uid": uid, **self.failure_listing()}
@@ -165,8 +167,12 @@ class EngineSource:
         gust = w.gust
         return {
             "weather": weather_to_mapping(w.spec),
-            "storm": None if storm is None else {"north_m": storm.north_m, "east_m": storm.east_m, "radius_m": storm.radius_m, "u_max_mps": storm.u_max_mps},
-            "gust": None if gust is None else {"amplitude_mps": gust.amplitude_mps, "length_m": gust.length_m, "axis": gust.axis, "shape": gust.shape},
+            "storm": None
+            if storm is None
+            else {"north_m": storm.north_m, "east_m": storm.east_m, "radius_m": storm.radius_m, "u_max_mps": storm.u_max_mps},
+            "gust": None
+            if gust is None
+            else {"amplitude_mps": gust.amplitude_mps, "length_m": gust.length_m, "axis": gust.axis, "shape": gust.shape},
         }
 
     def trigger_gust(self, gust: CosineGust | None) -> None:
@@ -174,7 +180,9 @@ class EngineSource:
         if gust is None:
             self.sim.log_event("gust", "gust cancelled")
         else:
-            self.sim.log_event("gust", f"1-cosine gust on {gust.axis}: {gust.amplitude_mps:.1f} m/s over {gust.length_m:.0f} m ({gust.shape})")
+            self.sim.log_event(
+                "gust", f"1-cosine gust on {gust.axis}: {gust.amplitude_mps:.1f} m/s over {gust.length_m:.0f} m ({gust.shape})"
+            )
         self.refresh()
 
     def place_storm(self, storm: Microburst | None) -> None:
@@ -183,7 +191,11 @@ class EngineSource:
         if storm is None:
             self.sim.log_event("storm", "storm cell removed")
         else:
-            self.sim.log_event("storm", f"microburst at north {storm.north_m:.0f} m, east {storm.east_m:.0f} m: radius {storm.radius_m:.0f} m, peak outflow {storm.u_max_mps:.1f} m/s")
+            self.sim.log_event(
+                "storm",
+                f"microburst at north {storm.north_m:.0f} m, east {storm.east_m:.0f} m: "
+                f"radius {storm.radius_m:.0f} m, peak outflow {storm.u_max_mps:.1f} m/s",
+            )
 
     def pop_events(self) -> list[dict[str, Any]]:
         return self.sim.pop_events()
@@ -206,9 +218,19 @@ class EngineSource:
             "dt_s": self.dt,
             "profile": {"name": p.name, "title": p.title, "source": p.source, "notes": list(p.notes), "path": p.path},
             "scenario": {"name": self.sim.scenario.name, "path": self.sim.scenario.path, "description": self.sim.scenario.description},
-            "geometry": {"wing_area_m2": p.geometry.wing_area_m2, "span_m": p.geometry.span_m, "mac_m": p.geometry.mac_m, "mac_le_x_m": p.geometry.mac_le_x_m},
-            "stations": [{"name": s.name, "max_kg": s.max_kg, "default_kg": s.default_kg, "position_m": s.position_m.tolist()} for s in p.stations],
-            "tanks": [{"name": t.name, "capacity_kg": t.capacity_kg, "default_kg": t.default_kg, "position_m": t.position_m.tolist()} for t in p.tanks],
+            "geometry": {
+                "wing_area_m2": p.geometry.wing_area_m2,
+                "span_m": p.geometry.span_m,
+                "mac_m": p.geometry.mac_m,
+                "mac_le_x_m": p.geometry.mac_le_x_m,
+            },
+            "stations": [
+                {"name": s.name, "max_kg": s.max_kg, "default_kg": s.default_kg, "position_m": s.position_m.tolist()} for s in p.stations
+            ],
+            "tanks": [
+                {"name": t.name, "capacity_kg": t.capacity_kg, "default_kg": t.default_kg, "position_m": t.position_m.tolist()}
+                for t in p.tanks
+            ],
             "engines": [{"name": e.name, "position_m": e.position_m.tolist()} for e in p.engines],
             "surfaces": {name: {"min_rad": s.min_rad, "max_rad": s.max_rad, "rate_radps": s.rate_radps} for name, s in p.surfaces.items()},
             "limits": {
@@ -216,7 +238,11 @@ class EngineSource:
                 "vne_mps": finite(lim.vne_mps),
                 "mmo": finite(lim.mmo),
                 "stall_alpha_rad": lim.stall_alpha_rad,
-                "cg_envelope": {"mass_kg": env.mass_kg.tolist(), "forward_mac": [finite(v) for v in env.forward_mac], "aft_mac": [finite(v) for v in env.aft_mac]},
+                "cg_envelope": {
+                    "mass_kg": env.mass_kg.tolist(),
+                    "forward_mac": [finite(v) for v in env.forward_mac],
+                    "aft_mac": [finite(v) for v in env.aft_mac],
+                },
             },
             "signals": [{"name": s.name, "unit": s.unit, "meaning": s.meaning} for s in signal_table(self.sim.n_engines)],
             "failures": catalogue_entries(self.sim.failure_defs),

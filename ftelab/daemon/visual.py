@@ -45,7 +45,9 @@ class VisualStream:
         await self.link.start(timeout_s=timeout_s)
         self.link.start_visual()
         self._task = asyncio.get_running_loop().create_task(self._run())
-        daemon.emit_event("link", f"visual mode: streaming our aircraft to X-Plane {self.link.stats().get('version')} at {self.rate_hz:g} Hz")
+        daemon.emit_event(
+            "link", f"visual mode: streaming our aircraft to X-Plane {self.link.stats().get('version')} at {self.rate_hz:g} Hz"
+        )
 
     async def _run(self) -> None:
         period = 1.0 / self.rate_hz

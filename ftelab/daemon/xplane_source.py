@@ -6,7 +6,7 @@ console, recordings and ``ftelab ctl`` see X-Plane exactly as they see our own m
 instructor's loading, failure and weather commands become dataref writes through the version's
 catalogue (:mod:`xplane.catalogue`); what that version of X-Plane cannot do is refused with the
 catalogue's reason.  Failure triggers (at a time, after a delay, on a crossing, until ...) run
-here with the same :class:`~sim_core.failure_state.FailureManager` as for our own model: when one
+here with the same :class:`~sim_core.failures.manager.FailureManager` as for our own model: when one
 fires or ends, its datarefs are written.
 """
 
@@ -20,14 +20,14 @@ from typing import Any
 
 import numpy as np
 
+from sim_core.aircraft.loading import LoadingCheck
+from sim_core.environment.weather import WeatherSpec, weather_to_mapping
+from sim_core.environment.weather import catalogue as weather_catalogue
+from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import FailureError, LoadingError, SimError
-from sim_core.failure_state import FailureManager
-from sim_core.failures import CROSSING_SIGNALS, PERCENT, TRIGGER_KEYS, FailureDef, Param, catalogue_entries, failure_from_mapping
-from sim_core.loading import LoadingCheck
+from sim_core.failures.catalogue import CROSSING_SIGNALS, PERCENT, TRIGGER_KEYS, FailureDef, Param, catalogue_entries, failure_from_mapping
+from sim_core.failures.manager import FailureManager
 from sim_core.signals import signal_names, signal_table
-from sim_core.weather import WeatherSpec, weather_to_mapping
-from sim_core.weather import catalogue as weather_catalogue
-from sim_core.weather import presets as weather_presets
 from xplane.errors import XPlaneError
 
 log = logging.getLogger("ftelab.daemon.xplane")
@@ -50,7 +50,9 @@ class XPlaneSource:
     kind = "xplane"
     capabilities = frozenset({"loading", "failures", "weather"})
 
-    def __init__(self, *, host: str | None, port: int | None, version: int | str = "auto", dt: float = 1.0 / 120.0, rate_hz: float = 60.0) -> None:
+    def __init__(
+        self, *, host: str | None, port: int | None, version: int | str = "auto", dt: float = 1.0 / 120.0, rate_hz: float = 60.0
+    ) -> None:
         from xplane.link import XPlaneLink
 
         self.dt = dt
@@ -93,7 +95,13 @@ class XPlaneSource:
             self.link.set_origin(lat, lon)  # north/east from where X-Plane's aircraft was when we connected
         self._failure_defs = self._failure_catalogue(cat)
         self.failures = FailureManager(self._failure_defs, self.n_engines)
-        log.info("X-Plane %s at %s:%s, %d engine(s)", self.link.stats().get("version"), self.link.stats().get("host"), self.link.stats().get("port"), self.n_engines)
+        log.info(
+            "X-Plane %s at %s:%s, %d engine(s)",
+            self.link.stats().get("version"),
+            self.link.stats().get("host"),
+            self.link.stats().get("port"),
+            self.n_engines,
+        )
 
     async def close(self) -> None:
         for t in list(self._pending):
@@ -143,7 +151,13 @@ class XPlaneSource:
             self._reapply = False
             self._rewrite_state()
         if self.failures.busy:
-            ev = self.failures.update(self.time_s(), dict(zip(self.signal_names, row.tolist())), np.zeros(4), np.zeros(max(self.n_engines, 1)), eps_s=0.5 * self.dt)
+            ev = self.failures.update(
+                self.time_s(),
+                dict(zip(self.signal_names, row.tolist())),
+                np.zeros(4),
+                np.zeros(max(self.n_engines, 1)),
+                eps_s=0.5 * self.dt,
+            )
             self._events += ev
             for e in ev:
                 self._apply_failure_event(e)
@@ -162,8 +176,31 @@ class XPlaneSource:
     def _failure_catalogue(self, cat: Any) -> dict[str, FailureDef]:
         """The failures this X-Plane version can carry out, in our ids (engines 1..n, the
         surfaces, the instruments), each with the modes its catalogue supports."""
-        ids = [f"engine.{i + 1}" for i in range(self.n_engines)] + ["elevator", "elevator.left", "elevator.right", "aileron", "rudder", "flaps", "pitot", "static", "attitude", "heading"]
-        modes_all = ("flameout", "power_loss", "stuck_throttle", "jam", "hardover", "float", "loss_of_effectiveness", "runaway_trim", "blocked", "frozen", "drift")
+        ids = [f"engine.{i + 1}" for i in range(self.n_engines)] + [
+            "elevator",
+            "elevator.left",
+            "elevator.right",
+            "aileron",
+            "rudder",
+            "flaps",
+            "pitot",
+            "static",
+            "attitude",
+            "heading",
+        ]
+        modes_all = (
+            "flameout",
+            "power_loss",
+            "stuck_throttle",
+            "jam",
+            "hardover",
+            "float",
+            "loss_of_effectiveness",
+            "runaway_trim",
+            "blocked",
+            "frozen",
+            "drift",
+        )
         out: dict[str, FailureDef] = {}
         for fid in ids:
             modes: dict[str, tuple[Param, ...]] = {}
@@ -174,7 +211,11 @@ class XPlaneSource:
                     continue
                 modes[m] = tuple(_PARAMS[p] for p in _MODE_PARAMS.get(m, ()))
             if modes:
-                system = "engines" if fid.startswith("engine.") else ("instruments" if fid in ("pitot", "static", "attitude", "heading") else "flight controls")
+                system = (
+                    "engines"
+                    if fid.startswith("engine.")
+                    else ("instruments" if fid in ("pitot", "static", "attitude", "heading") else "flight controls")
+                )
                 out[fid] = FailureDef(fid, system, fid, modes, index=int(fid.split(".")[1]) - 1 if fid.startswith("engine.") else -1)  # type: ignore[arg-type]
         return out
 
@@ -186,7 +227,9 @@ class XPlaneSource:
             raise FailureError(str(exc)) from None
         uid, event = self.failures.arm(parsed, self.time_s())
         self._events.append(event)
-        for e in self.failures.update(self.time_s(), dict(zip(self.signal_names, self._row.tolist())), np.zeros(4), np.zeros(max(self.n_engines, 1))):
+        for e in self.failures.update(
+            self.time_s(), dict(zip(self.signal_names, self._row.tolist())), np.zeros(4), np.zeros(max(self.n_engines, 1))
+        ):
             self._events.append(e)
             self._apply_failure_event(e)
         return {"uid": uid, **self.failure_listing()}
@@ -217,7 +260,9 @@ class XPlaneSource:
             except XPlaneError:
                 pass
         if self.failures.active or self._weather_set:
-            self._events.append({"kind": "link", "t_s": self.time_s(), "text": "X-Plane came back: the active failures and the weather were written again"})
+            self._events.append(
+                {"kind": "link", "t_s": self.time_s(), "text": "X-Plane came back: the active failures and the weather were written again"}
+            )
 
     def clear_failure(self, failure_id: str | None) -> dict[str, Any]:
         events = self.failures.clear_all(self.time_s()) if failure_id is None else self.failures.clear(failure_id, self.time_s())
@@ -248,7 +293,12 @@ class XPlaneSource:
         self._events.append({"kind": "weather", "t_s": self.time_s(), "text": f"weather written to X-Plane ({len(writes)} datarefs)"})
 
     def _weather_writes(self, spec: WeatherSpec) -> list[tuple[str, float]]:
-        return self.link.catalogue.weather_writes(weather_to_mapping(spec), ground_msl_m=float(np.nan_to_num(self._row[self._index["alt_msl_m"]] - self._row[self._index["alt_agl_m"]])) if self._index else 0.0)
+        return self.link.catalogue.weather_writes(
+            weather_to_mapping(spec),
+            ground_msl_m=float(np.nan_to_num(self._row[self._index["alt_msl_m"]] - self._row[self._index["alt_agl_m"]]))
+            if self._index
+            else 0.0,
+        )
 
     def weather_state(self) -> dict[str, Any]:
         return {"weather": weather_to_mapping(self._weather), "storm": None, "gust": None}
@@ -272,7 +322,9 @@ class XPlaneSource:
                 out.append((f"tank{i + 1}", cap, link.aux(f"fuel_tank_{i}")))
         return out
 
-    def _loading_args(self, payload_kg: dict[str, float] | None, fuel_kg: dict[str, float] | None, cg_x_mac: float | None) -> tuple[list[float], float | None]:
+    def _loading_args(
+        self, payload_kg: dict[str, float] | None, fuel_kg: dict[str, float] | None, cg_x_mac: float | None
+    ) -> tuple[list[float], float | None]:
         """Fuel for every tank up to the highest one named (the others keep what they hold) and
         the payload; impossible values are refused naming the tank."""
         if cg_x_mac is not None:
@@ -315,13 +367,19 @@ class XPlaneSource:
         max_mass = self.link.aux("max_mass")
         if math.isfinite(max_mass) and max_mass > 0.0 and new_mass > max_mass:
             violations.append(f"mass {new_mass:.0f} kg is above X-Plane's maximum {max_mass:.0f} kg")
-        return LoadingCheck(mass_kg=float(new_mass), cg_x_mac=float(r.get("cg_x_mac", math.nan)), fuel_kg=float(new_fuel), violations=tuple(violations))
+        return LoadingCheck(
+            mass_kg=float(new_mass), cg_x_mac=float(r.get("cg_x_mac", math.nan)), fuel_kg=float(new_fuel), violations=tuple(violations)
+        )
 
-    def preview_loading(self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None) -> LoadingCheck:
+    def preview_loading(
+        self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None
+    ) -> LoadingCheck:
         fuel, payload = self._loading_args(payload_kg, fuel_kg, cg_x_mac)
         return self._loading_check(fuel, payload)
 
-    def set_loading(self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None) -> LoadingCheck:
+    def set_loading(
+        self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None
+    ) -> LoadingCheck:
         fuel, payload = self._loading_args(payload_kg, fuel_kg, cg_x_mac)
         check = self._loading_check(fuel, payload)
         try:
@@ -335,7 +393,11 @@ class XPlaneSource:
         r = dict(zip(self.signal_names, self._row.tolist())) if self._index else {}
         payload = self.link.aux("payload")
         max_mass = self.link.aux("max_mass")
-        violations = [f"mass {r['mass_kg']:.0f} kg is above X-Plane's maximum {max_mass:.0f} kg"] if math.isfinite(max_mass) and max_mass > 0 and r.get("mass_kg", 0) > max_mass else []
+        violations = (
+            [f"mass {r['mass_kg']:.0f} kg is above X-Plane's maximum {max_mass:.0f} kg"]
+            if math.isfinite(max_mass) and max_mass > 0 and r.get("mass_kg", 0) > max_mass
+            else []
+        )
         return {
             "payload_kg": {"payload": payload} if math.isfinite(payload) else {},
             "fuel_kg": {name: now for name, _, now in self._tanks() if math.isfinite(now)},
@@ -371,14 +433,36 @@ class XPlaneSource:
             "source": self.kind,
             "dt_s": self.dt,
             "xplane": st,
-            "profile": {"name": f"xplane{st.get('version') or ''}", "title": f"X-Plane {st.get('version') or '?'} at {st.get('host')}:{st.get('port')}", "source": "X-Plane's own flight model", "notes": [], "path": ""},
+            "profile": {
+                "name": f"xplane{st.get('version') or ''}",
+                "title": f"X-Plane {st.get('version') or '?'} at {st.get('host')}:{st.get('port')}",
+                "source": "X-Plane's own flight model",
+                "notes": [],
+                "path": "",
+            },
             "scenario": {"name": "", "path": "", "description": ""},
             "geometry": {},
-            "stations": [{"name": "payload", "max_kg": _finite_or(self.link.aux("max_mass"), 10_000.0), "default_kg": _finite_or(self.link.aux("payload"), 0.0), "position_m": [0.0, 0.0, 0.0]}],
-            "tanks": [{"name": name, "capacity_kg": _finite_or(cap, 1e5), "default_kg": _finite_or(now, 0.0), "position_m": [0.0, 0.0, 0.0]} for name, cap, now in self._tanks()],
+            "stations": [
+                {
+                    "name": "payload",
+                    "max_kg": _finite_or(self.link.aux("max_mass"), 10_000.0),
+                    "default_kg": _finite_or(self.link.aux("payload"), 0.0),
+                    "position_m": [0.0, 0.0, 0.0],
+                }
+            ],
+            "tanks": [
+                {"name": name, "capacity_kg": _finite_or(cap, 1e5), "default_kg": _finite_or(now, 0.0), "position_m": [0.0, 0.0, 0.0]}
+                for name, cap, now in self._tanks()
+            ],
             "engines": [{"name": f"engine {i + 1}", "position_m": [0.0, 0.0, 0.0]} for i in range(self.n_engines)],
             "surfaces": {},
-            "limits": {"max_mass_kg": _finite_or(self.link.aux("max_mass"), None), "vne_mps": None, "mmo": None, "stall_alpha_rad": None, "cg_envelope": {"mass_kg": [], "forward_mac": [], "aft_mac": []}},
+            "limits": {
+                "max_mass_kg": _finite_or(self.link.aux("max_mass"), None),
+                "vne_mps": None,
+                "mmo": None,
+                "stall_alpha_rad": None,
+                "cg_envelope": {"mass_kg": [], "forward_mac": [], "aft_mac": []},
+            },
             "signals": [{"name": s.name, "unit": s.unit, "meaning": s.meaning} for s in signal_table(self.n_engines)],
             "failures": catalogue_entries(self._failure_defs),
             "failure_triggers": {"signals": list(CROSSING_SIGNALS), "keys": list(TRIGGER_KEYS)},

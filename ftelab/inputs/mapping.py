@@ -88,7 +88,15 @@ def load_mapping(path: Path) -> tuple[DeviceMap, ...]:
         for control, a in ax_r.subtables():
             if control not in CONTROLS:
                 ax_r.fail(f"unknown control {control!r}; controls: {', '.join(CONTROLS)}")
-            axes.append(AxisMap(control, a.int("axis", lo=0), a.bool("invert", False), a.number("dead_zone", 0.0, lo=0.0, hi=0.5), a.number("expo", 0.0, lo=0.0, hi=1.0)))
+            axes.append(
+                AxisMap(
+                    control,
+                    a.int("axis", lo=0),
+                    a.bool("invert", False),
+                    a.number("dead_zone", 0.0, lo=0.0, hi=0.5),
+                    a.number("expo", 0.0, lo=0.0, hi=1.0),
+                )
+            )
             a.done()
         ax_r.done()
         buttons = []

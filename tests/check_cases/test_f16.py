@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from sim_core.aero import evaluate
-from sim_core.profile_loader import load_profile
-from sim_core.propulsion import evaluate_thrust
+from sim_core.aircraft.aero import evaluate
+from sim_core.aircraft.loader import load_profile
+from sim_core.aircraft.propulsion import evaluate_thrust
 from tests.helpers import DATA, M_PER_FT, ftelab
 
 LBF = 4.4482216152605
@@ -52,7 +52,12 @@ def test_aero_check_cases(f16, row: dict[str, str]) -> None:  # type: ignore[no-
 def test_thrust_check_cases(f16, row: dict[str, str]) -> None:  # type: ignore[no-untyped-def]
     """Oracle: the 9 check cases embedded in NESC F16_prop.dml, with their own tolerances (the
     power lever angle is the profile's power setting)."""
-    t = evaluate_thrust(f16.engines[0], power_pct=float(row["in:powerLeverAngle"]), alt_m=float(row["in:altitudeMSL"]) * M_PER_FT, mach=float(row["in:mach"]))
+    t = evaluate_thrust(
+        f16.engines[0],
+        power_pct=float(row["in:powerLeverAngle"]),
+        alt_m=float(row["in:altitudeMSL"]) * M_PER_FT,
+        mach=float(row["in:mach"]),
+    )
     assert abs(t / LBF - float(row["out:thrustBodyForce_X"])) <= float(row["tol:thrustBodyForce_X"])
 
 
@@ -74,8 +79,8 @@ def test_published_trim_through_the_cli() -> None:
 def test_profile_reproduces_the_published_mass_properties(f16) -> None:  # type: ignore[no-untyped-def]
     """Oracle: F16_inertia.dml / Stevens & Lewis: 637.1595 slug, Ixx 9496, Iyy 55814, Izz 63100,
     Ixz 982 slug ft^2 at the default loading (the profile backs the empty aircraft out of them)."""
+    from sim_core.aircraft.mass import M_J, M_MASS
     from sim_core.simulation import Simulation
-    from sim_core.mass import M_J, M_MASS
 
     sim = Simulation(f16)
     slugft2 = 14.59390293720636 * M_PER_FT**2

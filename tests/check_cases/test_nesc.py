@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from sim_core.frames import dcm_body_from_ned, euler_from_dcm
+from sim_core.dynamics.frames import dcm_body_from_ned, euler_from_dcm
 from tests.helpers import CHECK_CASES, DATA, M_PER_FT, ftelab, read_csv
 
 EARTH_RATE = 7.292115e-5  # rad/s, the reference simulations' Earth rotation rate (TM Vol. II)
@@ -18,14 +18,36 @@ EARTH_RATE = 7.292115e-5  # rad/s, the reference simulations' Earth rotation rat
 @pytest.fixture(scope="module")
 def case04(tmp_path_factory: pytest.TempPathFactory) -> dict[str, np.ndarray]:
     out = tmp_path_factory.mktemp("case04") / "case04.csv"
-    ftelab("run", "nesc_sphere", "--scenario", str(CHECK_CASES / "nesc_case04.toml"), "--duration", "30", "--out", str(out), "--out-rate-hz", "1")
+    ftelab(
+        "run",
+        "nesc_sphere",
+        "--scenario",
+        str(CHECK_CASES / "nesc_case04.toml"),
+        "--duration",
+        "30",
+        "--out",
+        str(out),
+        "--out-rate-hz",
+        "1",
+    )
     return read_csv(out)
 
 
 @pytest.fixture(scope="module")
 def case02(tmp_path_factory: pytest.TempPathFactory) -> dict[str, np.ndarray]:
     out = tmp_path_factory.mktemp("case02") / "case02.csv"
-    ftelab("run", "nesc_brick", "--scenario", str(CHECK_CASES / "nesc_case02.toml"), "--duration", "30", "--out", str(out), "--out-rate-hz", "1")
+    ftelab(
+        "run",
+        "nesc_brick",
+        "--scenario",
+        str(CHECK_CASES / "nesc_case02.toml"),
+        "--duration",
+        "30",
+        "--out",
+        str(out),
+        "--out-rate-hz",
+        "1",
+    )
     return read_csv(out)
 
 
@@ -77,7 +99,22 @@ def test_case04_adaptive_integrator_agrees(tmp_path: pytest.TempPathFactory) -> 
     """Oracle: NESC case 4 again, with scipy's adaptive DOP853 between 0.1 s steps (the
     verification-run option): altitude within 0.05 ft, down velocity within 0.01 ft/s."""
     out = tmp_path / "case04_adaptive.csv"  # type: ignore[operator]
-    ftelab("run", "nesc_sphere", "--scenario", str(CHECK_CASES / "nesc_case04.toml"), "--duration", "30", "--dt", "0.1", "--integrator", "adaptive", "--out", str(out), "--out-rate-hz", "1")
+    ftelab(
+        "run",
+        "nesc_sphere",
+        "--scenario",
+        str(CHECK_CASES / "nesc_case04.toml"),
+        "--duration",
+        "30",
+        "--dt",
+        "0.1",
+        "--integrator",
+        "adaptive",
+        "--out",
+        str(out),
+        "--out-rate-hz",
+        "1",
+    )
     got = read_csv(out)
     ref = read_csv(DATA / "case04_sphere_drag_round_nonrotating_earth_sim05_1p0s.csv")
     assert np.abs(got["alt_msl_m"] / M_PER_FT - ref["altitudeMsl_ft"]).max() < 0.05

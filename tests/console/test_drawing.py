@@ -19,7 +19,7 @@ from console.widgets.instruments import InstrumentPanel, draw_panel
 from console.widgets.systems import systems_canvas
 from console.widgets.tapes import asi_canvas, vsi_canvas, vsi_scale_fpm
 from console.widgets.turn import BALL_FULL_DEG, ball_offset, turn_canvas, turn_rate_dps
-from console.widgets.views import GROUND_VEC, AIR, BODY, AircraftViews, draw_views, side_view, top_view
+from console.widgets.views import AIR, BODY, GROUND_VEC, AircraftViews, draw_views, side_view, top_view
 
 G0 = 9.80665  # standard gravity, m/s^2
 KT_MPS = 1852.0 / 3600.0

@@ -76,6 +76,31 @@ async def choose(pilot: Any, ident: str, value: str) -> None:
     assert sel.value == value, (ident, sel.value, value)
 
 
+async def add_layer(pilot: Any, env: Any, values: tuple[str, str, str]) -> None:
+    """ctrl+n, then type the new row's altitude, direction and speed as a person would: each key
+    only once the state the previous one produces is there (the row mounted and focused; the
+    values in the form), never after a fixed time."""
+    before = len(env.read_form().layers)
+    await pilot.press("ctrl+n")
+
+    def new_row_focused() -> bool:
+        focused = pilot.app.focused
+        return (
+            len(env.read_form().layers) == before + 1
+            and isinstance(focused, Input)
+            and focused.value == ""
+            and env._focused_row() is not None
+        )  # noqa: SLF001
+
+    await until(pilot, new_row_focused, what="the new wind layer, focused")
+    row = env._focused_row()  # noqa: SLF001
+    for i, text in enumerate(values):
+        if i:
+            await pilot.press("tab")
+        await pilot.press(*text)
+    await until(pilot, lambda: tuple(i.value for i in row.query(Input)) == values, what=f"the layer {values} in the form")
+
+
 async def on_failures(pilot: Any, app: ConsoleApp, fid: str) -> Any:
     """Show the Failures screen and arrow down to ``fid``."""
     await pilot.press("5")
@@ -187,10 +212,8 @@ async def test_crosswind_and_turbulence_apply_at_once_and_a_bad_layer_order_chan
         assert w["surface"]["speed_mps"] == pytest.approx(20.0 * MPS_PER_KT)
         assert w["turbulence"]["intensity"] == "moderate"
 
-        await pilot.press("ctrl+n")  # a wind layer, typed into as it comes
-        await pilot.press(*"3000", "tab", *"280", "tab", *"30")
-        await pilot.press("ctrl+n")
-        await pilot.press(*"1000", "tab", *"250", "tab", *"25")
+        await add_layer(pilot, env, ("3000", "280", "30"))  # a wind layer, typed into as it comes
+        await add_layer(pilot, env, ("1000", "250", "25"))  # below the focused one: out of order
         await pilot.press("ctrl+s")
         await until(pilot, lambda: env.check[0] == "refused", what="the refusal")
         assert "out of order" in text_of(env.state) and "nothing was changed" in text_of(env.state)

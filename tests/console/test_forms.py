@@ -1,7 +1,7 @@
 """The Failures and Environment forms without a terminal: FTE units in, the daemon's SI out.
 
 Oracles: the unit definitions (NIST SP 811: 1 ft = 0.3048 m, 1 kt = 1852/3600 m/s, 1 nmi = 1852 m,
-1 hPa = 100 Pa), and the daemon's own parser (``sim_core.weather.weather_from_mapping`` and
+1 hPa = 100 Pa), and the daemon's own parser (``sim_core.environment.weather.weather_from_mapping`` and
 ``weather_to_mapping``), an independent implementation of the weather map the form must produce.
 """
 
@@ -14,7 +14,7 @@ import pytest
 from console.panels import weather_form as wf
 from console.panels.failure_dialog import FailureItem, failure_items, schedule_arguments
 from console.panels.weather_dialogs import gust_arguments, storm_arguments
-from sim_core.weather import catalogue, weather_from_mapping, weather_to_mapping
+from sim_core.environment.weather import catalogue, weather_from_mapping, weather_to_mapping
 
 KT = 1852.0 / 3600.0
 FT = 0.3048

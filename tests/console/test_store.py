@@ -95,7 +95,13 @@ def test_commands_the_source_cannot_run_are_unavailable() -> None:
     from console.store import Store
 
     st = Store()
-    st.set_catalogue({"capabilities": ["failures"], "commands": [{"name": "freeze", "needs": "step"}, {"name": "fail", "needs": "failures"}, {"name": "status"}]}, "instructor")
+    st.set_catalogue(
+        {
+            "capabilities": ["failures"],
+            "commands": [{"name": "freeze", "needs": "step"}, {"name": "fail", "needs": "failures"}, {"name": "status"}],
+        },
+        "instructor",
+    )
     assert not st.command_available("freeze") and st.command_available("fail") and st.command_available("status")
     assert not st.command_available("nonexistent")
     st.set_catalogue({"commands": [{"name": "freeze", "needs": "step"}]}, "instructor")

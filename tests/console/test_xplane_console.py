@@ -36,7 +36,12 @@ async def test_an_engine_failed_from_the_keyboard_yaws_xplanes_aircraft(xp_daemo
         panel = await on_failures(pilot, app, "engine.1")
         await pilot.press("f")
         await until(pilot, lambda: "ACTIVE (1)" in text_of(panel.active_box), 10.0, "the failure to show as active")
-        await until(pilot, lambda: app.store.values.get("r_radps", 0.0) < -0.01 and app.store.values.get("thrust_1_n") == 0.0, 10.0, "a left yaw with engine 1 out")
+        await until(
+            pilot,
+            lambda: app.store.values.get("r_radps", 0.0) < -0.01 and app.store.values.get("thrust_1_n") == 0.0,
+            10.0,
+            "a left yaw with engine 1 out",
+        )
         header = str(app.status_bar.render())
         assert "FAIL engine.1" in header and "X-Plane 12 up" in header
         # what X-Plane's source cannot do is greyed, as for an observer

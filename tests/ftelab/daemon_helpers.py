@@ -17,7 +17,13 @@ class DaemonProcess:
     def __init__(self, tmp: Path, *args: str, name: str = "d") -> None:
         self.socket = tmp / f"{name}.sock"
         self.log = tmp / f"{name}.log"
-        env = dict(os.environ, FTELAB_SOCKET=str(self.socket), SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy", XDG_CONFIG_HOME=str(tmp / "config"))
+        env = dict(
+            os.environ,
+            FTELAB_SOCKET=str(self.socket),
+            SDL_VIDEODRIVER="dummy",
+            SDL_AUDIODRIVER="dummy",
+            XDG_CONFIG_HOME=str(tmp / "config"),
+        )
         self._log = open(self.log, "w")
         self.proc = subprocess.Popen([sys.executable, "-m", "ftelab", "daemon", *args, "--record-dir", str(tmp / "recordings")],
                                      stdout=self._log, stderr=subprocess.STDOUT, env=env, cwd=ROOT)  # fmt: skip

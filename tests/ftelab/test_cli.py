@@ -102,7 +102,18 @@ def test_engine_out_in_the_climb_scenario(tmp_path: Path) -> None:
     from tests.helpers import ROOT
 
     out = tmp_path / "eo.csv"
-    ftelab("run", "c310", "--scenario", str(ROOT / "scenarios" / "c310_engine_out_climb.toml"), "--duration", "20", "--out", str(out), "--out-rate-hz", "20")
+    ftelab(
+        "run",
+        "c310",
+        "--scenario",
+        str(ROOT / "scenarios" / "c310_engine_out_climb.toml"),
+        "--duration",
+        "20",
+        "--out",
+        str(out),
+        "--out-rate-hz",
+        "20",
+    )
     meta = json.loads(out.with_suffix(".json").read_text())
     fired = [e for e in meta["events"] if e["kind"] == "failure" and e["what"] == "failure_active" and e["failure"]["id"] == "engine.1"]
     assert fired, meta["events"]

@@ -78,7 +78,7 @@ def test_failures_and_weather_from_the_command_line(daemon: DaemonProcess, tmp_p
     assert ctl(daemon, "failure-clear", "--all").returncode == 0
     assert json.loads(ctl(daemon, "--json", "failures").stdout)["result"]["armed"] == []
     wx = tmp_path / "wx.toml"
-    wx.write_text('[weather]\nvisibility_m = 5000\nsurface = { from_deg = 200, speed_kt = 12 }\n')
+    wx.write_text("[weather]\nvisibility_m = 5000\nsurface = { from_deg = 200, speed_kt = 12 }\n")
     assert ctl(daemon, "weather", str(wx)).returncode == 0
     got = json.loads(ctl(daemon, "--json", "raw", "weather_get").stdout)["result"]["weather"]
     assert got["visibility_m"] == 5000.0 and abs(got["surface"]["speed_mps"] - 12 * 0.514444) < 1e-3

@@ -144,8 +144,12 @@ def test_loading_in_and_out_of_limits(inst: Client) -> None:
     res = inst.command("loading", fuel_kg={"left_tip": 50.0, "right_tip": 50.0})
     assert res["applied"] and not res["violations"]
     now = inst.command("status")["loading"]
-    assert now["fuel_kg"]["left_tip"] == pytest.approx(50.0, abs=0.5) and now["fuel_kg"]["right_tip"] == pytest.approx(50.0, abs=0.5)  # minus what burned since
-    assert now["mass_kg"] == pytest.approx(res["mass_kg"], abs=0.5) and set(now["payload_kg"]) == {s["name"] for s in inst.welcome["catalogue"]["stations"]}
+    assert now["fuel_kg"]["left_tip"] == pytest.approx(50.0, abs=0.5) and now["fuel_kg"]["right_tip"] == pytest.approx(
+        50.0, abs=0.5
+    )  # minus what burned since
+    assert now["mass_kg"] == pytest.approx(res["mass_kg"], abs=0.5) and set(now["payload_kg"]) == {
+        s["name"] for s in inst.welcome["catalogue"]["stations"]
+    }
     cg = inst.wait_for(lambda fr: abs(fr["signals"]["cg_x_mac"] - res["cg_x_mac"]) < 1e-4)["signals"]["cg_x_mac"]
     before = inst.command("loading", preview=True, cg_x_mac=0.33)
     with pytest.raises(CommandError) as err:

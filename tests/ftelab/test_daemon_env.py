@@ -42,7 +42,19 @@ def test_catalogue_lists_failures_and_weather(daemon: DaemonProcess) -> None:
     with daemon.client("observer") as c:
         cat = c.welcome["catalogue"]
     ids = {f["id"]: f for f in cat["failures"]}
-    assert {"engine.1", "engine.2", "elevator", "elevator.left", "aileron", "rudder", "flaps", "pitot", "static", "attitude", "heading"} <= set(ids)
+    assert {
+        "engine.1",
+        "engine.2",
+        "elevator",
+        "elevator.left",
+        "aileron",
+        "rudder",
+        "flaps",
+        "pitot",
+        "static",
+        "attitude",
+        "heading",
+    } <= set(ids)
     assert ids["engine.1"]["system"] == "engines"
     assert [p["name"] for p in ids["engine.1"]["modes"]["power_loss"]] == ["percent"]
     assert {"calm", "moderate_turbulence", "crosswind_20kt", "storm"} <= set(cat["weather_presets"])
@@ -95,7 +107,10 @@ def test_weather_applies_whole_and_refuses_bad_maps(inst: Client) -> None:
     aircraft of 20 kt towards the south; a bad map (layers out of order, negative speed, unknown
     key) is refused naming the key, and the weather stays as it was."""
     kt = 0.514444
-    inst.command("weather", weather={"surface": {"from_deg": 0.0, "speed_kt": 20.0}, "layers": [{"alt_ft": 3000.0, "from_deg": 0.0, "speed_kt": 20.0}]})
+    inst.command(
+        "weather",
+        weather={"surface": {"from_deg": 0.0, "speed_kt": 20.0}, "layers": [{"alt_ft": 3000.0, "from_deg": 0.0, "speed_kt": 20.0}]},
+    )
     inst.command("step", n=2)
     s = _signals(inst)
     assert s["wind_n_mps"] == pytest.approx(-20.0 * kt, abs=0.01) and abs(s["wind_e_mps"]) < 1e-6

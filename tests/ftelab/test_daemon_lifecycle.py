@@ -17,8 +17,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from ftelab import wire
 from ftelab.client import Client, ClientError, CommandError
-from sim_core import wire
 from tests.ftelab.daemon_helpers import DaemonProcess
 from tests.helpers import ROOT, read_csv
 
@@ -154,7 +154,16 @@ def test_tcp_needs_the_token(tmp_path: Path) -> None:
     """Oracle: docs/protocol.md: the optional TCP listener is on loopback only and refuses a
     hello without the token."""
     port = _free_port()
-    d = DaemonProcess(tmp_path, "nesc_brick", "--scenario", str(ROOT / "tests/check_cases/nesc_case02.toml"), "--tcp-port", str(port), "--tcp-token", "sesame").wait_ready()
+    d = DaemonProcess(
+        tmp_path,
+        "nesc_brick",
+        "--scenario",
+        str(ROOT / "tests/check_cases/nesc_case02.toml"),
+        "--tcp-port",
+        str(port),
+        "--tcp-token",
+        "sesame",
+    ).wait_ready()
     try:
         with pytest.raises(ClientError, match="token"):
             Client.connect(tcp=("127.0.0.1", port))
@@ -218,7 +227,9 @@ def test_stale_socket_is_replaced_and_a_second_daemon_refused(tmp_path: Path) ->
     d = DaemonProcess(tmp_path, "navion").wait_ready()
     try:
         env = dict(os.environ, FTELAB_SOCKET=str(d.socket))
-        second = subprocess.run([sys.executable, "-m", "ftelab", "daemon", "navion"], env=env, capture_output=True, text=True, timeout=120, cwd=ROOT)
+        second = subprocess.run(
+            [sys.executable, "-m", "ftelab", "daemon", "navion"], env=env, capture_output=True, text=True, timeout=120, cwd=ROOT
+        )
         assert second.returncode == 1 and "another ftelab daemon is running" in second.stderr
         _alive(d)
         assert oct(os.stat(d.socket).st_mode & 0o777) == "0o600"

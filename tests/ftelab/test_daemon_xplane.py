@@ -26,8 +26,8 @@ class FakeProcess:
     def __init__(self, tmp: Path, version: int, port: int, *extra: str) -> None:
         self.port = port
         self.log = open(tmp / f"fake{version}-{port}.log", "a")
-        self.proc = subprocess.Popen([sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port), *extra],
-                                     stdout=self.log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))  # fmt: skip
+        cmd = [sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port), *extra]
+        self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
         time.sleep(1.5)  # it builds and trims its aircraft before it answers
 
     def stop(self) -> None:
@@ -51,7 +51,10 @@ def _until(c: Client, cond, timeout: float, what: str) -> dict:  # type: ignore[
         if cond(f):
             return f
         if time.monotonic() > t_end:
-            raise AssertionError(f"timed out waiting for {what}; last frame signals: { {k: f['signals'].get(k) for k in ('r_radps', 'thrust_1_n', 'wind_e_mps')} } link {f.get('link')}")
+            raise AssertionError(
+                f"timed out waiting for {what}; last frame signals: "
+                f"{ {k: f['signals'].get(k) for k in ('r_radps', 'thrust_1_n', 'wind_e_mps')} } link {f.get('link')}"
+            )
     raise AssertionError("no frames")
 
 

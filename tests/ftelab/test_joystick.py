@@ -101,6 +101,6 @@ trim_nose_up = 3
     (dev,) = load_mapping(path)
     assert dev.matches("Saitek Pro Flight Yoke") and dev.trim_rate_dps == 2.0
     assert dev.axes[1] == AxisMap("stick_pitch", 1, True, 0.0, 0.3)
-    path.write_text('[[device]]\n[device.axes]\nstick_yaw = { axis = 0 }\n')
+    path.write_text("[[device]]\n[device.axes]\nstick_yaw = { axis = 0 }\n")
     with pytest.raises(MappingError, match="unknown control 'stick_yaw'"):
         load_mapping(path)

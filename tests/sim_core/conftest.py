@@ -5,14 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_core.aero import AeroModel, Term
-from sim_core.mass import MassModel, inertia_tensor
-from sim_core.profile import CgEnvelope, Cruise, Geometry, Limits, Profile, Surface, Tank
-from sim_core.propulsion import Engine
-from sim_core.tables import Axis, Table
+from sim_core.aircraft.aero import AeroModel, Term
+from sim_core.aircraft.mass import MassModel, inertia_tensor
+from sim_core.aircraft.profile import CgEnvelope, Cruise, Geometry, Limits, Profile, Surface, Tank
+from sim_core.aircraft.propulsion import Engine
+from sim_core.aircraft.tables import Axis, Table
 
 
-def make_engine(*, name: str = "e", y: float = 0.0, thrust_n: float = 0.0, h_rotor: float = 0.0, tsfc: float = 0.0, tau: float = 0.0) -> Engine:
+def make_engine(
+    *, name: str = "e", y: float = 0.0, thrust_n: float = 0.0, h_rotor: float = 0.0, tsfc: float = 0.0, tau: float = 0.0
+) -> Engine:
     """An engine whose thrust is ``thrust_n * power / 100`` everywhere, at (0, y, 0)."""
     thrust = Table((Axis(0, np.array([0.0, 100.0])),), np.array([0.0, thrust_n]), f"{name} thrust")
     return Engine(
@@ -36,10 +38,11 @@ def make_profile(
     """A profile with its CG at the datum origin (empty aircraft = everything)."""
     ixx, iyy, izz, ixz = inertia
     no = Surface(-0.5, 0.5, 10.0, 0.0)
+    tank_positions = np.array([t.position_m for t in tanks]).reshape(-1, 3)
     return Profile(
         name="test", title="test body", source="tests", path="",
         geometry=Geometry(wing_area_m2=10.0, span_m=10.0, mac_m=1.0, mac_le_x_m=0.25),
-        mass=MassModel(mass_kg, np.zeros(3), inertia_tensor(ixx, iyy, izz, ixz), np.zeros((0, 3)), np.array([t.position_m for t in tanks]).reshape(-1, 3)),
+        mass=MassModel(mass_kg, np.zeros(3), inertia_tensor(ixx, iyy, izz, ixz), np.zeros((0, 3)), tank_positions),
         stations=(), tanks=tanks, engines=engines,
         surfaces=surfaces or {"elevator": no, "aileron": no, "rudder": no, "flap": no},
         aero=AeroModel("tables", force_axes, moment_axes, terms, np.array(moment_reference)),  # type: ignore[arg-type]

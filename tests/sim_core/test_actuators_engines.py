@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from sim_core.profile import Surface, Tank
+from sim_core.aircraft.profile import Surface, Tank
+from sim_core.dynamics.state import P, Q, R
 from sim_core.scenario import InitialCondition, Scenario, ScriptedInput
 from sim_core.simulation import Simulation
-from sim_core.state import P, Q, R
 from tests.sim_core.conftest import make_engine, make_profile
 
 
@@ -22,7 +22,12 @@ def _sim(profile, **kw) -> Simulation:  # type: ignore[no-untyped-def]
 def test_rate_limit_and_travel() -> None:
     """Oracle: a pure rate limiter moves at its rate: a 0.5 rad step at 0.2 rad/s takes 2.5 s
     (position 0.2 t), and commands beyond the travel stop at the travel limit."""
-    surf = {"elevator": Surface(-0.4, 0.3, 0.2, 0.0), "aileron": Surface(-0.5, 0.5, 1.0), "rudder": Surface(-0.5, 0.5, 1.0), "flap": Surface(0.0, 0.0, 1.0)}
+    surf = {
+        "elevator": Surface(-0.4, 0.3, 0.2, 0.0),
+        "aileron": Surface(-0.5, 0.5, 1.0),
+        "rudder": Surface(-0.5, 0.5, 1.0),
+        "flap": Surface(0.0, 0.0, 1.0),
+    }
     sim = _sim(make_profile(surfaces=surf), inputs=(ScriptedInput("elevator", "step", 0.0, 0.5),))
     rec = sim.advance(300, record_every=10)
     i = sim.signal_names.index("elevator_rad")
@@ -34,7 +39,12 @@ def test_rate_limit_and_travel() -> None:
 def test_first_order_lag() -> None:
     """Oracle: first-order lag, exact discretisation: a small step of size a reaches
     a (1 - exp(-t / tau)) (rate limit not reached)."""
-    surf = {"elevator": Surface(-0.4, 0.4, 100.0, 0.05), "aileron": Surface(-0.5, 0.5, 1.0), "rudder": Surface(-0.5, 0.5, 1.0), "flap": Surface(0.0, 0.0, 1.0)}
+    surf = {
+        "elevator": Surface(-0.4, 0.4, 100.0, 0.05),
+        "aileron": Surface(-0.5, 0.5, 1.0),
+        "rudder": Surface(-0.5, 0.5, 1.0),
+        "flap": Surface(0.0, 0.0, 1.0),
+    }
     sim = _sim(make_profile(surfaces=surf), inputs=(ScriptedInput("elevator", "step", 0.0, 0.01),))
     rec = sim.advance(30, record_every=1)
     i = sim.signal_names.index("elevator_rad")
@@ -51,7 +61,7 @@ def test_one_engine_out_yaws_towards_the_dead_engine() -> None:
     """Oracle: first principles: with only the right engine (1000 N at y = +2 m) running, the
     yawing moment is -y T = -2000 N m, so r_dot = -2000 / Izz (nose left, towards the dead left
     engine); both running: no yaw.  u_dot = total thrust / mass (1000 kg + 100 kg of fuel at the CG)."""
-    from sim_core.eom import derivatives
+    from sim_core.dynamics.eom import derivatives
 
     for left, expected in ((True, 0.0), (False, -2000.0 / 2500.0)):
         sim = _sim(_twin())
@@ -94,10 +104,15 @@ def test_fuel_starvation_stops_the_engines() -> None:
 def test_gyroscopic_coupling_of_the_rotor() -> None:
     """Oracle: first principles: a rotor with angular momentum h along x, pitching at q, gives
     the yawing moment +q h: r_dot = q h / Izz (no aero, no products of inertia)."""
-    from sim_core.eom import derivatives
+    from sim_core.dynamics.eom import derivatives
 
     prof = make_profile(engines=(make_engine(h_rotor=500.0),), tanks=(Tank("t", np.zeros(3), 1.0, 1.0),))
-    sim = Simulation(prof, Scenario(initial=InitialCondition(trim=False, alt_m=3000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0), rates_radps=(0.0, 0.3, 0.0))))
+    sim = Simulation(
+        prof,
+        Scenario(
+            initial=InitialCondition(trim=False, alt_m=3000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0), rates_radps=(0.0, 0.3, 0.0))
+        ),
+    )
     xd = np.zeros_like(sim._x)
     derivatives(sim._x, 0, sim._surf, sim._power, sim._running, sim._massp, sim._env, sim.model, sim._scr, xd)
     assert xd[R] == pytest.approx(0.3 * 500.0 / 2500.0, rel=1e-12)

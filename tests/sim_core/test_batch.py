@@ -62,6 +62,6 @@ def test_bad_shapes_are_refused() -> None:
     with pytest.raises(SimError, match="attitude"):
         simulate_batch("c310", np.zeros((2, 12)), duration_s=1.0, attitude="quaternions")  # type: ignore[arg-type]
     with pytest.raises(SimError, match="g0 must be positive"):
-        from sim_core.environment import N_ENV
+        from sim_core.environment.vector import N_ENV
 
         simulate_batch("nesc_brick", np.zeros((2, 12)), duration_s=1.0, environment=np.zeros((2, N_ENV)))

@@ -26,7 +26,11 @@ def test_input_shapes(shape: str, expected: list[float]) -> None:
     """Oracle: the textbook definitions of the test inputs (e.g. Klein & Morelli, *Aircraft
     System Identification*, 2006, ch. 9): the 3-2-1-1 is +3, -2, +1, -1 units of width."""
     si = ScriptedInput("elevator", shape, start_s=1.0, amplitude=1.0, width_s=1.0)  # type: ignore[arg-type]
-    t = np.array([0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5]) if shape != "ramp" else np.array([0.5, 1.5, 2.0, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5])
+    t = (
+        np.array([0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5])
+        if shape != "ramp"
+        else np.array([0.5, 1.5, 2.0, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5])
+    )
     assert np.allclose(si.value(t), expected)
 
 
@@ -86,7 +90,10 @@ amplitude_deg = 5
         ("[initial]\nalt_ft = 1000\nroll_deg = 10\n", "roll is solved by the trim"),
         ("[initial]\naltitude_ft = 1000\n", r"initial: unknown key\(s\): altitude_ft"),
         ("[[inputs]]\ncontrol = 'spoiler'\nshape = 'step'\nstart_s = 1\namplitude = 1\n", "'spoiler' is not one of"),
-        ("[[inputs]]\ncontrol = 'elevator'\nshape = 'step'\nstart_s = 1\namplitude = 1\n", r"missing \(required; one of amplitude_deg, amplitude_rad\)"),
+        (
+            "[[inputs]]\ncontrol = 'elevator'\nshape = 'step'\nstart_s = 1\namplitude = 1\n",
+            r"missing \(required; one of amplitude_deg, amplitude_rad\)",
+        ),
         ("[environment]\ngravity = 'flat'\n", "'flat' is not one of 'constant', 'inverse_square'"),
         ("[environment]\ng0_mps2 = -9.8\n", "g0 must be positive"),
         ("[environment]\nmu_m3ps2 = 1e14\n", "applies to gravity = 'inverse_square' only"),
@@ -128,7 +135,7 @@ def test_weather_and_failures_in_a_scenario_file(tmp_path: Path) -> None:
         assert ev == [("failure_armed", "rudder"), ("failure_active", "rudder"), ("failure_cleared", "rudder")]
     np.testing.assert_array_equal(runs[0], runs[1])
     both = tmp_path / "both.toml"
-    both.write_text('[environment]\nwind_from_deg = 90\nwind_speed_kt = 5\n[weather]\nvisibility_m = 5000\n')
+    both.write_text("[environment]\nwind_from_deg = 90\nwind_speed_kt = 5\n[weather]\nvisibility_m = 5000\n")
     with pytest.raises(ScenarioError, match="not both"):
         load_scenario(both)
     bad = tmp_path / "bad.toml"

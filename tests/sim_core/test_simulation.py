@@ -55,14 +55,21 @@ def test_reset_returns_to_the_initial_condition() -> None:
 def test_divergence_stops_with_time_and_state() -> None:
     """Oracle: the executive's contract: an absurd state (here a 60 rad/s spin) stops the run
     with a SimError naming the time and the state."""
-    sim = Simulation("nesc_brick", Scenario(initial=InitialCondition(trim=False, alt_m=1000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0), rates_radps=(60.0, 0.0, 0.0))))
+    sim = Simulation(
+        "nesc_brick",
+        Scenario(
+            initial=InitialCondition(trim=False, alt_m=1000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0), rates_radps=(60.0, 0.0, 0.0))
+        ),
+    )
     with pytest.raises(DivergenceError, match=r"t = 0.0083 s: an angular rate exceeded 50 rad/s; state: u_mps=.*p_radps=60"):
         sim.advance(10)
 
 
 def test_ground_impact_is_out_of_range() -> None:
     """Oracle: the atmosphere model's range: falling below -5 km is reported, not extrapolated."""
-    sim = Simulation("nesc_sphere", Scenario(initial=InitialCondition(trim=False, alt_m=-4990.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 100.0))))
+    sim = Simulation(
+        "nesc_sphere", Scenario(initial=InitialCondition(trim=False, alt_m=-4990.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 100.0)))
+    )
     with pytest.raises(DivergenceError, match="altitude left the atmosphere model"):
         sim.advance(120)
 
@@ -130,7 +137,7 @@ def test_pilot_inputs_move_the_surfaces_the_right_way() -> None:
 def test_latitude_and_longitude_away_from_the_origin() -> None:
     """Oracle: the WGS-84 meridian arc: at 45 deg N one degree of latitude is 111 132 m and one
     degree of longitude 78 847 m (NIMA TR8350.2 radii; standard geodesy tables)."""
-    from sim_core.environment import Environment
+    from sim_core.environment.vector import Environment
 
     ic = InitialCondition(trim=False, alt_m=1000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0), north_m=111_132.0, east_m=78_847.0)
     env = Environment(origin_lat_rad=math.radians(45.0), origin_lon_rad=math.radians(7.0))
@@ -160,7 +167,9 @@ def test_bad_arguments_change_nothing() -> None:
         assert np.array_equal(getattr(before, name), getattr(after, name)), name
 
 
-@pytest.mark.parametrize("kw, text", [({"dt": 0.0}, "time step"), ({"attitude": "quat"}, "attitude variant"), ({"integrator": "euler"}, "integrator")])
+@pytest.mark.parametrize(
+    "kw, text", [({"dt": 0.0}, "time step"), ({"attitude": "quat"}, "attitude variant"), ({"integrator": "euler"}, "integrator")]
+)
 def test_bad_simulation_options(kw: dict, text: str) -> None:
     """Oracle: the constructor's contract: options are checked, with a message naming them."""
     with pytest.raises(SimError, match=text):

@@ -11,12 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from sim_core.failures import catalogue as failure_catalogue
-from sim_core.profile_loader import load_profile
+from sim_core.aircraft.loader import load_profile
+from sim_core.environment.turbulence import TurbulenceSpec
+from sim_core.environment.weather import CloudLayer, WeatherSpec, weather_to_mapping
+from sim_core.environment.wind import SURFACE_REF_AGL_M, WindLayer, WindProfile
+from sim_core.failures.catalogue import catalogue as failure_catalogue
 from sim_core.signals import ENGINE_SIGNALS, SIGNALS
-from sim_core.turbulence import TurbulenceSpec
-from sim_core.weather import CloudLayer, WeatherSpec, weather_to_mapping
-from sim_core.wind import SURFACE_REF_AGL_M, WindLayer, WindProfile
 from xplane import facts
 from xplane.catalogue import load_catalogue, load_catalogue_file
 from xplane.catalogue_schema import FAILURE_MODES
@@ -51,7 +51,7 @@ def test_every_signal_is_mapped_or_explained(cat) -> None:  # type: ignore[no-un
 
 
 def test_every_failure_mode_is_mapped_or_refused(cat) -> None:  # type: ignore[no-untyped-def]
-    """Oracle: sim_core.failures.catalogue for real profiles (the twin C310, the F-16, the Navion):
+    """Oracle: sim_core.failures.catalogue.catalogue for real profiles (the twin C310, the F-16, the Navion):
     every id and mode it offers has an entry (datarefs, or unsupported with a reason)."""
     for name in ("c310", "f16", "navion"):
         offered = failure_catalogue(load_profile(name), {"cm_elevator": -1.0, "cl_elevator": 0.4, "cl_flap": 0.5})

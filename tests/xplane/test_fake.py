@@ -22,10 +22,10 @@ from typing import Any
 
 import pytest
 
+from sim_core.environment.turbulence import TurbulenceSpec
+from sim_core.environment.weather import CloudLayer, WeatherSpec, weather_to_mapping
+from sim_core.environment.wind import WindLayer, WindProfile
 from sim_core.simulation import Simulation
-from sim_core.turbulence import TurbulenceSpec
-from sim_core.weather import CloudLayer, WeatherSpec, weather_to_mapping
-from sim_core.wind import WindLayer, WindProfile
 from xplane import facts
 from xplane.catalogue import load_catalogue
 from xplane.codec import decode, encode

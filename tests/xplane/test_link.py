@@ -19,9 +19,9 @@ from typing import Any
 
 import pytest
 
+from sim_core.environment.weather import WeatherSpec, weather_to_mapping
+from sim_core.environment.wind import WindLayer, WindProfile
 from sim_core.simulation import Simulation
-from sim_core.weather import WeatherSpec, weather_to_mapping
-from sim_core.wind import WindLayer, WindProfile
 from xplane.catalogue import load_catalogue
 from xplane.errors import XPlaneError
 from xplane.fake import FakeXPlane, free_port
