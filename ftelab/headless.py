@@ -187,6 +187,7 @@ def fly_to_csv(sim: Any, *, duration_s: float, out: Path, every: int, meta: dict
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from sim_core.aircraft.loader import load_profile
     from sim_core.errors import SimError
     from sim_core.simulation import Simulation
 
@@ -195,8 +196,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise SimError(f"--duration must be a positive number of seconds, got {args.duration:g}")
     out = _csv_path(args.out)
     scenario = _scenario(args)
+    profile = load_profile(args.profile)  # a bad name or file is reported before any compiling
     _warm_kernel()
-    sim = Simulation(args.profile, scenario, dt=args.dt, attitude=args.attitude, integrator=args.integrator)
+    sim = Simulation(profile, scenario, dt=args.dt, attitude=args.attitude, integrator=args.integrator)
     every = 1
     if args.out_rate_hz is not None:
         if not args.out_rate_hz > 0.0:
@@ -316,14 +318,16 @@ def _print_run_summary(sim: Any, scenario: Any, r: RunOutcome, *, out: Path, col
 
 # --- ftelab trim --------------------------------------------------------------------------------
 def cmd_trim(args: argparse.Namespace) -> int:
+    from sim_core.aircraft.loader import load_profile
     from sim_core.analysis.trim import TrimTarget
     from sim_core.scenario import InitialCondition, Scenario
     from sim_core.simulation import Simulation
 
     _check_finite(args, "tas_mps", "alt_m", "gamma_deg", "turn_rate_dps", "bank_deg", "cg_x_mac", "mass_kg")
+    profile = load_profile(args.profile)
     _warm_kernel()
     # build without trimming, set the loading, then trim at the requested condition
-    sim = Simulation(args.profile, Scenario(initial=InitialCondition(trim=False, tas_mps=max(args.tas_mps, 0.0), alt_m=args.alt_m)))
+    sim = Simulation(profile, Scenario(initial=InitialCondition(trim=False, tas_mps=max(args.tas_mps, 0.0), alt_m=args.alt_m)))
     if args.mass_kg is not None:
         _set_mass(sim, args.mass_kg)
     if args.cg_x_mac is not None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import sys
 import threading
 import time
+from pathlib import Path
 from typing import Callable
 
 _done = False
@@ -47,29 +48,45 @@ def _batch() -> None:
     simulate_batch("f16", np.tile(sim.state, (2, 1)), duration_s=2 * sim.dt, dt=sim.dt)
 
 
-PARTS: tuple[tuple[str, Callable[[], None]], ...] = (
-    ("one aircraft (trim, step, signals)", _single),
-    ("failures and the quaternion attitude", _stepwise),
-    ("batches of aircraft", _batch),
+PARTS: tuple[tuple[str, str, Callable[[], None]], ...] = (
+    ("single", "one aircraft (trim, step, signals)", _single),
+    ("stepwise", "failures and the quaternion attitude", _stepwise),
+    ("batch", "batches of aircraft", _batch),
 )
 """Every compiled entry point, reached the way a user's command reaches it."""
 
 
+def _marker(part: str) -> Path | None:
+    """The file that says ``part`` is compiled for the kernel sources of this checkout (the cache
+    directory is named after their hash, so a change of the sources means a new directory)."""
+    from sim_core.dynamics.jit import CACHE_DIR
+
+    return None if CACHE_DIR is None else CACHE_DIR / f"ready-{part}"
+
+
+def _mark(part: str) -> None:
+    marker = _marker(part)
+    if marker is not None:
+        try:
+            marker.touch()
+        except OSError:  # a read-only cache: the next run says "compiling" again, nothing worse
+            pass
+
+
 def ensure_compiled(say: Callable[[str], None]) -> None:
-    """Load (or compile) what one aircraft needs (idempotent within a process); when that takes
-    more than half a second, say so and count the seconds."""
+    """Before a command flies one aircraft: if this machine has not compiled the kernel for these
+    sources yet, compile it now, saying so and counting the seconds (a first run must not look
+    hung).  Once compiled (by ``make``'s set-up or an earlier command) this does nothing: the
+    command's own calls load the kernel from the cache."""
     global _done
-    if _done:
+    marker = _marker("single")
+    if _done or (marker is not None and marker.exists()):
         return
-    stop = threading.Event()
     t0 = time.perf_counter()
-    shown = threading.Event()
+    stop = threading.Event()
+    say("ftelab: compiling the physics kernel (first run of these sources on this machine; it is cached afterwards) ...")
 
     def ticker() -> None:
-        if stop.wait(0.5):
-            return
-        shown.set()
-        say("ftelab: compiling the physics kernel (first run on this machine; it is cached afterwards) ...")
         while not stop.wait(5.0):
             say(f"ftelab: ... still compiling, {time.perf_counter() - t0:.0f} s")
 
@@ -80,8 +97,8 @@ def ensure_compiled(say: Callable[[str], None]) -> None:
     finally:
         stop.set()
         thread.join()
-    if shown.is_set():
-        say(f"ftelab: kernel ready after {time.perf_counter() - t0:.1f} s")
+    _mark("single")
+    say(f"ftelab: kernel ready after {time.perf_counter() - t0:.1f} s")
     _done = True
 
 
@@ -94,7 +111,11 @@ def main() -> int:
     t0 = time.perf_counter()
     from sim_core.dynamics.jit import CACHE_DIR
 
-    for i, (what, part) in enumerate(PARTS, 1):
+    for i, (name, what, part) in enumerate(PARTS, 1):
+        marker = _marker(name)
+        if marker is not None and marker.exists():
+            say(f"ftelab: kernel [{i}/{len(PARTS)}] {what}: compiled already")
+            continue
         t = time.perf_counter()
         done = threading.Event()
 
@@ -109,6 +130,7 @@ def main() -> int:
         finally:
             done.set()
             thread.join()
+        _mark(name)
         say(f"ftelab: kernel [{i}/{len(PARTS)}] {what}: {time.perf_counter() - t:.1f} s")
     say(f"ftelab: physics kernel ready in {time.perf_counter() - t0:.1f} s (cache: {CACHE_DIR})")
     return 0

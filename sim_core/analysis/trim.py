@@ -1,7 +1,7 @@
 """Trim: the steady equilibrium at a given airspeed, altitude and loading.
 
-Solved as one nonlinear least-squares problem (``scipy.optimize.least_squares``, trust-region
-reflective with bounds) over every unknown at once:
+Solved as one nonlinear least-squares problem with bounds (:mod:`sim_core.analysis.lsq`, a projected
+Levenberg-Marquardt method) over every unknown at once:
 
 * straight, wings-level flight: alpha, beta, theta, elevator, aileron, rudder, throttle;
 * coordinated turn at a given rate: the same plus the bank angle, with beta = 0 (Stevens, Lewis &
@@ -22,10 +22,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from sim_core.aircraft import propulsion
 from sim_core.aircraft.model import A_BETA, N_SURF, S_AILERON, S_ELEVATOR, S_FLAP, S_RUDDER, KernelModel, make_scratch
+from sim_core.analysis import lsq
 from sim_core.dynamics.eom import derivatives
 from sim_core.dynamics.frames import dcm_body_from_ned
 from sim_core.dynamics.state import ALT, ATT, N_EULER, POS, P, Q, R, U, V, W
@@ -122,10 +122,7 @@ class _Problem:
             hi.append(deg(85) if target.turn_rate_radps else 2.0)
         self.lo = np.array(lo, dtype=float)
         self.hi = np.array(hi, dtype=float)
-        # a surface without travel is fixed: widen its bounds by a hair so least_squares accepts them
-        same = self.hi - self.lo < 1e-12
-        self.hi[same] = self.lo[same] + 1e-12
-        self.fixed = same
+        self.fixed = self.hi - self.lo < 1e-12  # a surface without travel stays where it is
 
     def unpack(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float, float]:
         """Unknowns -> (state, surfaces, engine power, throttle, phi, psidot)."""
@@ -204,10 +201,8 @@ def trim(
         elif prob.turning:
             z0[7] = math.atan(target.turn_rate_radps * target.tas_mps / G0)  # type: ignore[operator]
         z0 = np.clip(z0, prob.lo, prob.hi)
-        sol = least_squares(
-            prob.residuals, z0, bounds=(prob.lo, prob.hi), method="trf", x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=400
-        )
-        res = prob.residuals(sol.x)
+        sol = lsq.solve(prob.residuals, z0, prob.lo, prob.hi, done=_converged, fixed=prob.fixed, max_evaluations=400)
+        res = sol.residuals
         if best is None or np.max(np.abs(res)) < best[1]:
             best = (sol, float(np.max(np.abs(res))), res)
         if _converged(res):
