@@ -117,8 +117,8 @@ def _derivatives(
 ) -> None:
     """State derivative ``xdot`` of ``x``; also fills ``scr.aux`` and ``scr.thrust``.
 
-    Compiled twice from this one definition: :data:`derivatives` (called: trim, signals, the
-    adaptive integrator) and :data:`derivatives_inline` (inlined into the Runge-Kutta step)."""
+    Compiled once (:data:`derivatives`) and called by the Runge-Kutta step, the signals, the
+    trim, the linearisation and the adaptive integrator."""
     u, v, w = x[U], x[V], x[W]
     p, q, r = x[P], x[Q], x[R]
     pos = POS + mode
@@ -328,4 +328,3 @@ def _to_body(force_axes: int, moment_axes: int, c: np.ndarray, ca: float, sa: fl
 
 
 derivatives = kernel_function(_derivatives)
-derivatives_inline = kernel(_derivatives)

@@ -5,10 +5,13 @@ the kernel allocates nothing and only borrows arrays its caller owns, and the at
 reference-count traffic on the model's arrays was four fifths of the cost of a derivative
 evaluation (2.7 us -> 0.5 us on the F-16), serialising the threads of a batch too.  Small
 functions are inlined where they are used (:data:`kernel`); the big units (the derivative, the
-signals, the mass properties) are compiled once and called (:data:`kernel_function`), except in
-the Runge-Kutta step, which inlines its own copy of the derivative, the one place where the call
-costs (the step's arguments are large structures).  That keeps the first compilation near a
-minute on two cores.
+signals, the mass properties) are compiled once and called (:data:`kernel_function`), the
+Runge-Kutta step included: inlining the derivative into it made the step no faster (calls with
+the model's large structures cost little next to the physics) and the first compilation three
+times longer, because numba's inlining re-types the inlined body at every call site.  The batch
+runs the single aircraft's compiled loop on each aircraft (:mod:`sim_core.dynamics.loops`), so the
+step is compiled once for both.  A first compilation of everything takes about 1.5 minutes on
+one core (``make`` does it during set-up, ``python -m ftelab.warmup``).
 
 ``_nrt`` is a numba option rather than a documented API; if a numba release rejects it, the
 decorators fall back to ordinary compilation (correct, about five times slower) with a warning.

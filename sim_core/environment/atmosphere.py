@@ -57,14 +57,15 @@ _MW_RATIO = np.array(
 
 
 def _layer_bases() -> tuple[np.ndarray, np.ndarray]:
-    """Base temperatures and pressures of each layer, by integrating up from sea level."""
+    """Base temperatures and pressures of each layer, by integrating up from sea level (in plain
+    Python, with the very formula the kernel uses: importing the module compiles nothing)."""
     t_base = np.empty_like(_H_BASE)
     p_base = np.empty_like(_H_BASE)
     t_base[0], p_base[0] = T_SL, P_SL
     for i in range(1, len(_H_BASE)):
         dh = _H_BASE[i] - _H_BASE[i - 1]
         t_base[i] = t_base[i - 1] + _LAPSE[i - 1] * dh
-        p_base[i] = _pressure_in_layer(p_base[i - 1], t_base[i - 1], _LAPSE[i - 1], dh)
+        p_base[i] = _pressure_in_layer.py_func(p_base[i - 1], t_base[i - 1], _LAPSE[i - 1], dh)
     return t_base, p_base
 
 
