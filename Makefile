@@ -24,19 +24,22 @@ $(UV): requirements/uv.txt
 	$(PYTHON) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps --upgrade --target $(TOOLS) -r requirements/uv.txt
 	touch $(UV)
 
-# The environment follows the lock exactly (packages not in it are removed); then ftelab itself,
-# built with the setuptools of the lock (no isolated build fetching another one).
+# The environment follows the lock exactly (packages not in it are removed), byte-compiled at
+# install (start-up does not depend on Python being allowed to write .pyc files); then ftelab
+# itself, built with the setuptools of the lock (no isolated build fetching another one), as a
+# plain path entry (no import hook to pay for at every start).
 $(STAMP): $(LOCK) pyproject.toml | $(UV)
 	test -x $(BIN)/python || $(UV) venv --quiet --python $(PYTHON) $(VENV)
-	$(UV) pip sync --quiet --python $(BIN)/python --require-hashes $(LOCK)
-	$(UV) pip install --quiet --python $(BIN)/python --no-deps --no-build-isolation -e .
+	$(UV) pip sync --quiet --python $(BIN)/python --require-hashes --compile-bytecode $(LOCK)
+	$(UV) pip install --quiet --python $(BIN)/python --no-deps --no-build-isolation --config-settings editable_mode=compat -e .
 	touch $(STAMP)
 
 venv: $(STAMP)
 
-# Compile the physics kernel now (once per change of its sources; a second or so when cached),
-# so that no user command and no test worker compiles it.
+# Byte-compile our sources and compile the physics kernel now (once per change of its sources;
+# nothing to do when they are cached), so that no user command and no test worker compiles.
 kernel: $(STAMP)
+	$(BIN)/python -m compileall -q sim_core ftelab console xplane profiles tests benchmarks tools
 	$(BIN)/python -m ftelab.warmup
 
 run: kernel

@@ -11,7 +11,6 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from ftelab.recording import CsvRecorder, write_sidecar
 from sim_core.units import KG_PER_LB, M_PER_FT, MPS_PER_KT
 
 
@@ -128,6 +127,7 @@ def fly_to_csv(sim: Any, *, duration_s: float, out: Path, every: int, meta: dict
     """Fly ``sim`` for ``duration_s`` writing every ``every``-th step to ``out`` (CSV) and the
     sidecar beside it.  A run that diverges keeps every row up to the stop and says why in the
     sidecar; nothing already computed is lost."""
+    from ftelab.recording import CsvRecorder, write_sidecar
     from sim_core.errors import DivergenceError
 
     names = sim.signal_names

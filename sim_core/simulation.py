@@ -318,10 +318,6 @@ class Simulation:
         self._injected.append(si)
         return si
 
-    def clear_injected_inputs(self) -> None:
-        """Remove every test input added with :meth:`inject_input`."""
-        self._injected.clear()
-
     def _commands(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Surface and throttle commands for the next ``n`` steps (and the pilot inputs)."""
         inputs = tuple(self.scenario.inputs) + tuple(self._injected)
@@ -505,11 +501,7 @@ class Simulation:
         n_ok = min(n_rec, (done if status == kernel.OK else done - 1) // record_every) if record_every > 0 else 0
         if n_ok:
             rows = np.minimum((np.arange(1, n_ok + 1) * record_every) - 1, surf_cmd.shape[0] - 1)
-            for k, name in enumerate(PILOT_INPUTS):
-                rec[:n_ok, self._index[name]] = pilot[rows, k]
-            rec[:n_ok, self._index["throttle_cmd"]] = thr_cmd[rows, 0] if self.n_engines else 0.0
-            for k, name in enumerate(TRIM_SIGNALS):
-                rec[:n_ok, self._index[name]] = self._trim_surf[k]
+            self._fill_signals(rec[:n_ok], pilot[rows], thr_cmd[rows, 0])
         if status != kernel.OK:
             raise DivergenceError(self._divergence_message(status), rows=rec[:n_ok])
         if n_ok:
@@ -528,7 +520,6 @@ class Simulation:
         rows: list[np.ndarray] = []
         row = np.zeros((1, len(names)))
         run = loops.run_one if self.integrator == "rk4" else _adaptive()
-        ix = self._index
         for k in range(n):
             j = min(k, surf_cmd.shape[0] - 1)
             self._failure_step(self.dt)
@@ -553,14 +544,7 @@ class Simulation:
                 raise DivergenceError(self._divergence_message(status), rows=self._stack(rows))
             self._steps += 1
             r = row[0]
-            for kk, name in enumerate(PILOT_INPUTS):
-                r[ix[name]] = pilot[j, kk]
-            r[ix["throttle_cmd"]] = tc[0, 0] if self.n_engines else 0.0
-            for kk, name in enumerate(TRIM_SIGNALS):
-                r[ix[name]] = self._trim_surf[kk]
-            if self.failures.active:
-                for name, v in self.failures.indicated(dict(zip(names, r.tolist()))).items():
-                    r[ix[name]] = v
+            self._fill_signals(r, pilot[j], tc[0, 0])
             self._row = r.copy()
             if record_every > 0 and (k + 1) % record_every == 0:
                 rows.append(self._row)
@@ -611,15 +595,23 @@ class Simulation:
             self.time_s,
             out,
         )
-        for k, name in enumerate(PILOT_INPUTS):
-            out[self._index[name]] = pilot[0, k]
-        out[self._index["throttle_cmd"]] = float(thr[0, 0]) if self.n_engines else 0.0
-        for k, name in enumerate(TRIM_SIGNALS):
-            out[self._index[name]] = self._trim_surf[k]
-        if self.failures.active:
-            for name, v in self.failures.indicated(dict(zip(self.signal_names, out.tolist()))).items():
-                out[self._index[name]] = v
+        self._fill_signals(out, pilot[0], thr[0, 0])
         return out
+
+    def _fill_signals(self, out: np.ndarray, pilot: np.ndarray, throttle: np.ndarray | float) -> None:
+        """The signals the kernel does not compute, into one row or a block of rows ``out``: the
+        pilot inputs (``pilot``: their values, row by row), the first engine's lever command, the
+        trim deflections and, while a failure is active, the instruments' indications."""
+        ix = self._index
+        for k, name in enumerate(PILOT_INPUTS):
+            out[..., ix[name]] = pilot[..., k]
+        out[..., ix["throttle_cmd"]] = throttle if self.n_engines else 0.0
+        for k, name in enumerate(TRIM_SIGNALS):
+            out[..., ix[name]] = self._trim_surf[k]
+        if self.failures.active:
+            for row in out.reshape(-1, out.shape[-1]):
+                for name, v in self.failures.indicated(dict(zip(self.signal_names, row.tolist()))).items():
+                    row[ix[name]] = v
 
     def signals(self) -> dict[str, float]:
         """Every signal of the current state, by its canonical name (SI)."""
