@@ -79,7 +79,7 @@ QUAT_GAIN = 1.0  # 1/s, quaternion norm-constraint stabilisation gain
 
 
 @kernel
-def body_from_ned(x: np.ndarray, mode: int) -> tuple:
+def body_from_ned(x: np.ndarray, mode: int) -> tuple[float, ...]:
     """The nine entries of C_bn (NED -> body) for the state's attitude, then (sin phi, cos phi,
     cos theta) for the Euler kinematics (zeros in quaternion mode)."""
     if mode == 0:
@@ -298,7 +298,7 @@ def _derivatives(
 
 
 @kernel
-def _to_body(force_axes: int, moment_axes: int, c: np.ndarray, ca: float, sa: float, cb: float, sb: float) -> tuple:
+def _to_body(force_axes: int, moment_axes: int, c: np.ndarray, ca: float, sa: float, cb: float, sb: float) -> tuple[float, ...]:
     """Coefficient vector -> body-axis force and moment coefficients.
 
     Stability axes are body axes turned by alpha about y: x_s = cos(a) x_b + sin(a) z_b,

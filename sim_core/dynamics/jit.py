@@ -34,7 +34,7 @@ import os
 import shutil
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, ParamSpec, Protocol, TypeVar, cast
 
 import numba
 from numba import njit
@@ -87,7 +87,7 @@ def _use_source_keyed_cache() -> Path | None:
     except OSError as exc:  # read-only home, say: numba then caches beside the sources
         log.warning("cannot use the ftelab kernel cache directory (%s); using numba's default", exc)
         return None
-    numba.config.CACHE_DIR = str(here)
+    numba.config.CACHE_DIR = str(here)  # type: ignore[attr-defined]  # numba.config is filled from the environment at run time
     return here
 
 
@@ -95,15 +95,29 @@ CACHE_DIR = _use_source_keyed_cache()
 """Where the compiled kernel is cached (None: numba's default, beside the sources)."""
 
 
-def _njit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+class Compiled(Protocol[P, R]):
+    """A compiled kernel function: called like the Python function it was made from, which stays
+    available as ``py_func`` (to run the same formula in plain Python, compiling nothing)."""
+
+    py_func: Callable[P, R]
+
+    def __call__(self, *args: P.args, **kwargs: P.kwargs) -> R: ...
+
+
+def _njit(**options: Any) -> Callable[[Callable[P, R]], Compiled[P, R]]:
     """``njit(cache=True, _nrt=False, **options)``, or without ``_nrt`` if numba rejects it."""
 
-    def wrap(fn: Callable[..., Any]) -> Any:
+    def wrap(fn: Callable[P, R]) -> Compiled[P, R]:
         try:
-            return njit(cache=True, _nrt=False, **options)(fn)
+            compiled = njit(cache=True, _nrt=False, **options)(fn)  # type: ignore[call-overload]  # _nrt: see the docstring
         except (KeyError, TypeError, ValueError) as exc:  # pragma: no cover - depends on numba
             log.warning("numba rejected _nrt=False (%s); %s compiles with reference counting", exc, fn.__name__)
-            return njit(cache=True, **options)(fn)
+            compiled = njit(cache=True, **options)(fn)
+        return cast("Compiled[P, R]", compiled)
 
     return wrap
 
@@ -115,6 +129,6 @@ kernel_function = _njit()
 """Decorator of the big kernel units, compiled once and called."""
 
 
-def hot_loop(*, parallel: bool = False) -> Callable[[Callable[..., Any]], Any]:
+def hot_loop(*, parallel: bool = False) -> Callable[[Callable[P, R]], Compiled[P, R]]:
     """Decorator of a stepping entry point (the loops over steps, and over aircraft)."""
     return _njit(parallel=parallel)

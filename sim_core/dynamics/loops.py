@@ -20,6 +20,9 @@ from sim_core.dynamics.jit import hot_loop, kernel_function
 from sim_core.dynamics.outputs import compute_signals
 from sim_core.dynamics.step import OK, step
 
+ModelLeaves = tuple[np.ndarray | float | int, ...]
+"""A :class:`~sim_core.aircraft.model.KernelModel` flattened (:func:`~sim_core.aircraft.model.flatten_model`)."""
+
 
 @hot_loop()
 def run_one(
@@ -47,7 +50,7 @@ def run_one(
 def run_batch(
     x: np.ndarray, mode: int, surf: np.ndarray, power: np.ndarray, running: np.ndarray, fuel: np.ndarray,
     payload: np.ndarray, cg_shift: np.ndarray, massp: np.ndarray, surf_cmd: np.ndarray, throttle_cmd: np.ndarray,
-    env: np.ndarray, model_leaves: tuple, dt: float, n_steps: int, status: np.ndarray, steps_done: np.ndarray,
+    env: np.ndarray, model_leaves: ModelLeaves, dt: float, n_steps: int, status: np.ndarray, steps_done: np.ndarray,
     scratch: Scratch, step0: int, no_rows: np.ndarray,
 ) -> None:  # fmt: skip
     """Advance N aircraft (row ``i`` of every array is aircraft ``i``) by ``n_steps`` each, in
@@ -61,36 +64,19 @@ def run_batch(
     (both come from the caller so that :func:`run_one` is called with the types a single aircraft
     uses, and its one compiled version serves both; the kernel allocates nothing)."""
     for ac in prange(x.shape[0]):
+        # np.int64: the index of the generated parallel loop is unsigned, which would compile a
+        # second copy of _fly_one for it
         _fly_one(
-            np.int64(ac),
-            x,
-            mode,
-            surf,
-            power,
-            running,
-            fuel,
-            payload,
-            cg_shift,
-            massp,
-            surf_cmd,
-            throttle_cmd,
-            env,
-            model_leaves,
-            dt,
-            n_steps,
-            status,
-            steps_done,
-            scratch,
-            step0,
-            no_rows,
-        )
+            np.int64(ac), x, mode, surf, power, running, fuel, payload, cg_shift, massp, surf_cmd, throttle_cmd, env,  # type: ignore[arg-type]
+            model_leaves, dt, n_steps, status, steps_done, scratch, step0, no_rows,
+        )  # fmt: skip
 
 
 @hot_loop()
 def _fly_one(
     ac: int, x: np.ndarray, mode: int, surf: np.ndarray, power: np.ndarray, running: np.ndarray, fuel: np.ndarray,
     payload: np.ndarray, cg_shift: np.ndarray, massp: np.ndarray, surf_cmd: np.ndarray, throttle_cmd: np.ndarray,
-    env: np.ndarray, model_leaves: tuple, dt: float, n_steps: int, status: np.ndarray, steps_done: np.ndarray,
+    env: np.ndarray, model_leaves: ModelLeaves, dt: float, n_steps: int, status: np.ndarray, steps_done: np.ndarray,
     scratch: Scratch, step0: int, no_rows: np.ndarray,
 ) -> None:  # fmt: skip
     """Aircraft ``ac`` of a batch: :func:`run_one` on its rows (the very code, and the very

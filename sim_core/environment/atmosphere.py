@@ -74,7 +74,8 @@ def _pressure_in_layer(p_b: float, t_b: float, lapse: float, dh: float) -> float
     """Eq. 33a (lapse != 0) and eq. 33b (isothermal) of the 1976 standard."""
     k = G0 * M0 / R_STAR
     if lapse != 0.0:
-        return p_b * (t_b / (t_b + lapse * dh)) ** (k / lapse)
+        p: float = p_b * (t_b / (t_b + lapse * dh)) ** (k / lapse)
+        return p
     return p_b * math.exp(-k * dh / t_b)
 
 
@@ -116,9 +117,12 @@ def standard_atmosphere(z_m: float, isa_dev_k: float) -> tuple[float, float, flo
 def impact_pressure(pressure_pa: float, mach: float) -> float:
     """Pitot impact pressure q_c: isentropic below Mach 1, Rayleigh pitot formula above."""
     m2 = mach * mach
+    qc: float
     if mach <= 1.0:
-        return pressure_pa * ((1.0 + 0.2 * m2) ** 3.5 - 1.0)
-    return pressure_pa * (RAYLEIGH_K * m2**3 * mach / (7.0 * m2 - 1.0) ** 2.5 - 1.0)
+        qc = pressure_pa * ((1.0 + 0.2 * m2) ** 3.5 - 1.0)
+    else:
+        qc = pressure_pa * (RAYLEIGH_K * m2**3 * mach / (7.0 * m2 - 1.0) ** 2.5 - 1.0)
+    return qc
 
 
 @kernel
