@@ -37,7 +37,7 @@ from xplane.catalogue_schema import (
     read_toml,
 )
 from xplane.errors import XPlaneError
-from xplane.weather_writes import WeatherMapping, parse_weather, weather_writes
+from xplane.weather import Read, WeatherMapping, parse_weather, weather_from_datarefs, weather_writes
 
 Writes = list[tuple[str, float]]
 _INDEXED = re.compile(r"^(?P<path>[^\[\]]+)\[(?P<i>[0-9]+)\]$")
@@ -127,7 +127,7 @@ class Catalogue:
 
     def subscriptions(self, n_engines: int) -> list[SignalRef]:
         """Every signal X-Plane can give for an aircraft with ``n_engines`` engines (RREF list)."""
-        out = []
+        out: list[SignalRef] = []
         for name in self.signals:
             if name in self._templates:
                 e = self.signals[name]
@@ -236,6 +236,12 @@ class Catalogue:
         ``ground_msl_m`` is the terrain under the aircraft: the surface wind (20 ft AGL) is placed
         there."""
         return weather_writes(self.weather, weather_map, version=self.version, ground_msl_m=ground_msl_m)
+
+    def weather_from_datarefs(self, read: Read, *, ground_msl_m: float = 0.0, unchanged: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The inverse of :meth:`weather_writes`: the weather map X-Plane's weather datarefs hold
+        (``read(path)`` gives a dataref's value); ``unchanged`` is the weather map in force, for
+        what X-Plane does not carry (:func:`xplane.weather.weather_from_datarefs`)."""
+        return weather_from_datarefs(self.weather, read, ground_msl_m=ground_msl_m, unchanged=unchanged or {})
 
 
 def _check_number(what: str, v: Any, *, lo: float | None = None) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NoReturn
 
@@ -72,7 +73,7 @@ class Reader:
             return default
         self._seen.add(key)
         v = self._resolve(key, self.data[key])
-        ok = {
+        ok: Callable[[Any], bool] = {
             "str": lambda x: isinstance(x, str),
             "bool": lambda x: isinstance(x, bool),
             "int": lambda x: isinstance(x, int) and not isinstance(x, bool),

@@ -324,4 +324,7 @@ def unverified() -> list[Fact]:
 
 def header_byte(tag: str, version: int) -> bytes:
     """The fifth header byte X-Plane ``version`` puts after ``tag`` in what it sends."""
-    return fact(f"header_byte.{tag}.{version}")
+    value = fact(f"header_byte.{tag}.{version}")
+    if not isinstance(value, bytes):  # pragma: no cover - a programming error in _FACTS
+        raise XPlaneError(f"fact header_byte.{tag}.{version} is not bytes: {value!r}")
+    return value

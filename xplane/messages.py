@@ -45,7 +45,7 @@ def _int(where: str, v: Any, lo: int, hi: int) -> int:
 
 def f32(v: float) -> float:
     """``v`` rounded to the nearest float32 (what X-Plane receives for an XFLT field)."""
-    return _F32.unpack(_F32.pack(v))[0]
+    return float(_F32.unpack(_F32.pack(v))[0])
 
 
 def _float32(where: str, v: Any) -> float:

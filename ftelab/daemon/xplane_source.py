@@ -29,6 +29,7 @@ from sim_core.failures.catalogue import CROSSING_SIGNALS, PERCENT, TRIGGER_KEYS,
 from sim_core.failures.manager import FailureManager
 from sim_core.signals import signal_names, signal_table
 from xplane.errors import XPlaneError
+from xplane.link_events import LinkEventKind
 
 log = logging.getLogger("ftelab.daemon.xplane")
 
@@ -114,15 +115,15 @@ class XPlaneSource:
         if self.link.stats().get("state") != "up":
             daemon.raise_alarm("xplane_link", "critical", f"X-Plane at {self.link.host}:{self.link.port} does not answer yet")
 
-    def _on_link_event(self, kind: str, message: str) -> None:
+    def _on_link_event(self, kind: LinkEventKind, message: str) -> None:
         self._events.append({"kind": "link", "t_s": self.time_s(), "text": message})
-        if "re-subscribing" in message or ("link up" in message and "back after" in message):
+        if kind in ("back", "restarted"):
             self._reapply = True  # X-Plane may have restarted and forgotten what we wrote
         d = self._daemon
         if d is not None:
-            if "stale" in message:
+            if kind == "stale":
                 d.raise_alarm("xplane_link", "critical", message)
-            elif d.alarms.get("xplane_link") and ("up" in message or "back" in message):
+            elif d.alarms.get("xplane_link") and kind in ("up", "back", "restarted"):
                 d.clear_alarm("xplane_link")
 
     # --- stepping -----------------------------------------------------------------------------

@@ -1,6 +1,8 @@
-"""Weather into X-Plane: the weather part of a dataref catalogue (which datarefs, their units, how
-our categories map onto X-Plane's scales) and :func:`weather_writes`, which turns the daemon's
-weather map (``sim_core.environment.weather.weather_to_mapping``: SI keys) into DREFs.
+"""Weather and X-Plane, both ways: the weather part of a dataref catalogue (which datarefs, their
+units, how our categories map onto X-Plane's scales), :func:`weather_writes`, which turns the
+daemon's weather map (``sim_core.environment.weather.weather_to_mapping``: SI keys) into DREFs, and
+:func:`weather_from_datarefs`, its inverse (what the fake X-Plane makes of the weather datarefs
+written to it).
 
 XP10/11 have three wind layers (``sim/weather/wind_*[0..2]``) and three cloud layers; XP12 writes
 the 13-level ``sim/weather/region/*`` arrays.  Our surface wind (20 ft AGL) becomes X-Plane's
@@ -8,16 +10,24 @@ lowest layer at the terrain elevation + 20 ft; unused X-Plane layers repeat the 
 (the wind holds above the top layer, as ours does); the shear ("gust") speed is written 0.  What a
 version cannot carry (too many layers, snow, a thunderstorm level on XP12, turbulence given as
 w20/poe) raises "X-Plane N cannot ...".
+
+The inverse reads the layers back, drops the padding (a top layer repeating the one below), takes
+a lowest layer at the terrain + 20 ft for the surface wind and the nearest of our levels for the
+turbulence, precipitation, thunderstorm and cloud cover; what X-Plane does not carry (the
+turbulence model and seed; the thunderstorm level on XP12) is kept from the weather in force.  A
+weather map written and read back is the same weather within float32 and the unit conversions
+(``tests/xplane/test_weather.py`` derives the bound).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from sim_core.environment.wind import SURFACE_REF_AGL_M
+from sim_core.environment.weather import ISA_DEV_RANGE_K, QNH_RANGE_PA, VISIBILITY_RANGE_M
+from sim_core.environment.wind import ALT_RANGE_M, SURFACE_REF_AGL_M
 from xplane.catalogue_schema import Reader, check_path, parse_unit
 from xplane.errors import XPlaneError
 from xplane.xpunits import Conversion
@@ -152,7 +162,7 @@ def parse_weather(r: Reader) -> WeatherMapping:
     return out
 
 
-# ------------------------------------------------------------------------------------- writing
+# ---------------------------------------------------------------------- our weather -> X-Plane
 def _num(where: str, m: Mapping[str, Any], key: str, default: float | None = None) -> float:
     v = m.get(key, default) if isinstance(m, Mapping) else None
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -180,8 +190,8 @@ def weather_writes(wm: WeatherMapping, m: Mapping[str, Any], *, version: int, gr
     if not isinstance(given, (list, tuple)):
         raise XPlaneError(f"weather map: layers must be a list, got {given!r}")
     for i, layer in enumerate(given):
-        w = f"layers[{i}]."
-        layers.append((_num(w, layer, "alt_m"), _num(w, layer, "from_rad"), _num(w, layer, "speed_mps")))
+        where = f"layers[{i}]."
+        layers.append((_num(where, layer, "alt_m"), _num(where, layer, "from_rad"), _num(where, layer, "speed_mps")))
     alt_ref = wm.wind["wind_altitude"]
     if len(layers) > wm.wind_layers:
         extra = " (the surface wind takes one)" if surface is not None else ""
@@ -269,4 +279,86 @@ def weather_writes(wm: WeatherMapping, m: Mapping[str, Any], *, version: int, gr
                 (_array(c["cloud_coverage"], i), c["cloud_coverage"].conversion.from_si(coverage)),
             ]
     out += list(wm.after)
+    return out
+
+
+# ---------------------------------------------------------------------- X-Plane -> our weather
+Read = Callable[[str], float | None]
+"""A dataref's value by path (``path[i]`` for an array element); None when it is not there (read as 0)."""
+
+
+def _nearest(levels: Mapping[str, float], x: float) -> str:
+    return min(levels, key=lambda k: abs(levels[k] - x))
+
+
+def _clamp(x: float, bounds: tuple[float, float]) -> float:
+    return min(max(x, bounds[0]), bounds[1])
+
+
+def weather_from_datarefs(wm: WeatherMapping, read: Read, *, ground_msl_m: float, unchanged: Mapping[str, Any]) -> dict[str, Any]:
+    """The weather map (SI keys, as ``weather_to_mapping`` writes it) that X-Plane's weather datarefs
+    hold: the inverse of :func:`weather_writes` (see the module docstring).  ``unchanged`` is the
+    weather map in force, for what X-Plane does not carry."""
+
+    def scalar(ref: WeatherRef) -> float:
+        return ref.conversion.to_si(read(ref.dataref) or 0.0)
+
+    def column(ref: WeatherRef, n: int) -> list[float]:
+        return [ref.conversion.to_si(read(_array(ref, i)) or 0.0) for i in range(n)]
+
+    w, n = wm.wind, wm.wind_layers
+    alts, froms, speeds = column(w["wind_altitude"], n), column(w["wind_from"], n), column(w["wind_speed"], n)
+    layers = [(a, f % (2.0 * math.pi), max(0.0, s)) for a, f, s in zip(alts, froms, speeds, strict=True)]
+    while len(layers) > 1 and abs(layers[-1][1] - layers[-2][1]) < 1e-4 and abs(layers[-1][2] - layers[-2][2]) < 1e-3:
+        layers.pop()  # the padding above the top layer
+    surface = layers.pop(0) if layers and abs(layers[0][0] - (ground_msl_m + SURFACE_REF_AGL_M)) < 0.5 else None
+    if surface is None and all(s == 0.0 for _, _, s in layers):
+        layers = []  # calm
+    kept: list[tuple[float, float, float]] = []
+    for a, f, s in layers:
+        if ALT_RANGE_M[0] <= a <= ALT_RANGE_M[1] and (not kept or a > kept[-1][0]):
+            kept.append((a, f, s))
+    turbulence = max(column(w["turbulence"], n) or [0.0])
+    old_turbulence = unchanged.get("turbulence") or {}
+    m: dict[str, Any] = {
+        "isa_dev_k": _clamp(scalar(wm.sealevel_temperature) - ISA_SEA_LEVEL_K, ISA_DEV_RANGE_K),
+        "qnh_pa": _clamp(scalar(wm.sealevel_pressure), QNH_RANGE_PA),
+        "visibility_m": _clamp(scalar(wm.visibility), VISIBILITY_RANGE_M),
+        "precipitation": _nearest(wm.rain_levels, scalar(wm.rain)),
+        "precipitation_type": "rain",
+        "thunderstorm": int(unchanged.get("thunderstorm", 0)),
+        "layers": [{"alt_m": a, "from_rad": f, "speed_mps": s} for a, f, s in kept],
+        "turbulence": {
+            "spec": old_turbulence.get("spec", "8785c"),
+            "intensity": _nearest(wm.turbulence_levels, turbulence),
+            "seed": int(old_turbulence.get("seed", 0)),
+        },
+    }
+    if wm.thunderstorm is not None:
+        x = scalar(wm.thunderstorm)
+        m["thunderstorm"] = min(range(len(wm.thunderstorm_levels)), key=lambda k: abs(wm.thunderstorm_levels[k] - x))
+    if surface is not None:
+        m["surface"] = {"from_rad": surface[1], "speed_mps": surface[2]}
+    m["clouds"] = _clouds_from_datarefs(wm, read)
+    return m
+
+
+def _clouds_from_datarefs(wm: WeatherMapping, read: Read) -> list[dict[str, Any]]:
+    c, k = wm.cloud, wm.cloud_layers
+
+    def column(key: str) -> list[float]:
+        ref = c[key]
+        return [ref.conversion.to_si(read(_array(ref, i)) or 0.0) for i in range(k)]
+
+    types, cover, base, tops = column("cloud_type"), column("cloud_coverage"), column("cloud_base"), column("cloud_tops")
+    out: list[dict[str, Any]] = []
+    for i in range(k):
+        if cover[i] <= 0.01 or tops[i] <= base[i] or (out and base[i] <= out[-1]["base_m"]):
+            continue  # clear, or not a layer our weather can hold
+
+        def mismatch(name: str, i: int = i) -> float:
+            ctype, coverage = wm.cloud_covers[name]
+            return abs(coverage - cover[i]) + (0.0 if ctype == round(types[i]) else 0.5)
+
+        out.append({"base_m": base[i], "tops_m": tops[i], "cover": min(wm.cloud_covers, key=mismatch)})
     return out
