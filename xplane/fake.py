@@ -6,8 +6,9 @@ datarefs are :mod:`xplane.fake_store`, and what it makes of the DREFs written to
 
 What it emulates (the research note's section 9):
 
-* **Sockets**: one unicast socket (``port``, 0 = any free one); replies go back to the sender's
-  exact address; an optional beacon (BECN 1.1 for XP10, 1.2 with the RakNet port for 11/12,
+* **Sockets**: one unicast socket (``port``, 0 = any free one), every datagram waiting on it read
+  at once (what arrived before a frame is taken before it); replies go back to the sender's exact
+  address; an optional beacon (BECN 1.1 for XP10, 1.2 with the RakNet port for 11/12,
   version 105101 / 115501 / 120100) every ``beacon_period_s`` to ``127.0.0.1:beacon_port`` and/or
   the multicast group (port 49000 for XP10, 49707 for 11/12).
 * **RREF**: subscriptions keyed by (client address, index); a new path on a key replaces the old
@@ -42,7 +43,7 @@ import logging
 import math
 import socket
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 from sim_core.environment.vector import Environment
 from sim_core.errors import DivergenceError
@@ -61,6 +62,7 @@ INTERNAL_VERSION = {10: 105101, 11: 115501, 12: 120100}  # the note's section 9
 RAKNET_PORT = 49010  # the default of beacon 1.2 (note section 2)
 F32_MAX = 3.4028234663852886e38
 MAX_STEPS_PER_FRAME = 12  # 0.1 s at 1/120 s: beyond that the fake drops time rather than lag
+MAX_READS_PER_TURN = 1000  # datagrams read in one go (then the frames get their turn)
 Address = tuple[str, int]
 
 
@@ -82,17 +84,6 @@ class _Sub:
             nxt = (math.floor((now + eps) / self.period) + 1.0) * self.period
         self.next_due = nxt
         return True
-
-
-class _Protocol(asyncio.DatagramProtocol):
-    def __init__(self, fake: FakeXPlane) -> None:
-        self.fake = fake
-
-    def datagram_received(self, data: bytes, addr: Any) -> None:
-        self.fake.handle_datagram(data, (addr[0], addr[1]))
-
-    def error_received(self, exc: Exception) -> None:  # a client that went away (ICMP port unreachable)
-        log.debug("socket: %s", exc)
 
 
 class FakeXPlane:
@@ -140,7 +131,7 @@ class FakeXPlane:
         self._published = self.catalogue.subscriptions(sim.n_engines)
         self._decoder = Decoder("to_xplane")
         self._rpos: dict[Address, _Sub] = {}
-        self._transport: asyncio.DatagramTransport | None = None
+        self._sock: socket.socket | None = None
         self._tasks: list[asyncio.Task[None]] = []
         self._requests_this_frame = 0
         self._silent_until = 0.0
@@ -165,10 +156,15 @@ class FakeXPlane:
         self.writes.reset()
         publish(self.store, self.catalogue, self.sim, self._published, run_time_s=self._run_time)
         loop = asyncio.get_running_loop()
-        self._transport, _ = await loop.create_datagram_endpoint(
-            lambda: _Protocol(self), local_addr=(self.host, self._port_arg), family=socket.AF_INET
-        )
-        sock = self._transport.get_extra_info("socket")
+        self._sock = sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            sock.bind((self.host, self._port_arg))
+        except OSError:
+            sock.close()
+            self._sock = None
+            raise
+        sock.setblocking(False)
+        loop.add_reader(sock.fileno(), self._read_all)
         self.port = int(sock.getsockname()[1])
         if self.beacon_multicast:
             if self.host.startswith("127."):
@@ -191,9 +187,10 @@ class FakeXPlane:
             except (asyncio.CancelledError, Exception):  # noqa: BLE001 - closing
                 pass
         self._tasks.clear()
-        if self._transport is not None:
-            self._transport.close()
-            self._transport = None
+        if self._sock is not None:
+            asyncio.get_running_loop().remove_reader(self._sock.fileno())
+            self._sock.close()
+            self._sock = None
 
     def restart(self) -> None:
         """X-Plane restarting: every subscription is forgotten and its clock starts again."""
@@ -271,8 +268,27 @@ class FakeXPlane:
                 self._sendto(encode(self._rpos_reply(), version=self.version), addr)
 
     def _sendto(self, data: bytes, addr: Address) -> None:
-        if self._transport is not None:
-            self._transport.sendto(data, addr)
+        if self._sock is None:
+            return
+        try:
+            self._sock.sendto(data, addr)
+        except OSError as exc:  # a full buffer, or a client that went away: UDP loses it, as X-Plane's would
+            log.debug("send to %s:%d: %s", addr[0], addr[1], exc)
+
+    def _read_all(self) -> None:
+        """Every datagram waiting on the socket, at once: X-Plane takes what arrived before its next
+        frame (one datagram per loop turn would let slow frames throttle what it hears)."""
+        for _ in range(MAX_READS_PER_TURN):
+            if self._sock is None:
+                return
+            try:
+                data, addr = self._sock.recvfrom(65536)
+            except (BlockingIOError, InterruptedError):
+                return
+            except OSError as exc:  # an ICMP error for an earlier send (a client that went away)
+                log.debug("socket: %s", exc)
+                continue
+            self.handle_datagram(data, (addr[0], addr[1]))
 
     def _rpos_reply(self) -> RposReply:
         cat = self.catalogue

@@ -282,7 +282,8 @@ class XPlaneLink:
             for check in self._checks:
                 check.observe(idx, value)
         live.readings.derive()
-        self._wakeup.set()  # a re-subscription may wait in the queue
+        if len(self._queue):
+            self._wakeup.set()  # a re-subscription (X-Plane's clock went back) waits
 
     async def _pump(self) -> None:
         """Time for the subscriptions (silence, re-subscription) and the queue's batches out."""

@@ -155,8 +155,9 @@ class Subscriptions:
         self._request(list(self._subs), now)
 
     def receive(self, reply: RrefReply, now: float) -> list[LinkEvent]:
-        """A reply from X-Plane: any reply shows it is alive."""
-        if self.state == "closed":
+        """A reply from X-Plane: one that carries any of our indexes shows it is alive (a straggler
+        for indexes we never asked, or already dropped, such as the version probe's, does not)."""
+        if self.state == "closed" or not any(i in self._subs or i in self._temps for i, _ in reply.values):
             return []
         events = self._liveness.packet(now, self)
         for idx, value in reply.values:

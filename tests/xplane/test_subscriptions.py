@@ -92,6 +92,16 @@ def test_no_reply_yet_resubscribes_until_x_plane_answers() -> None:
     assert subs.state == "up" and subs.t_last_packet == 1.3
 
 
+def test_a_reply_for_other_indexes_is_not_a_sign_of_life() -> None:
+    """Oracle: the link's own request list: a reply that carries none of its indexes (a late one
+    for the version probe, unsubscribed just before) says nothing about its subscriptions, so
+    the link stays 'connecting' until one of them is answered."""
+    subs, q = machine(PATHS[:3])
+    subs.subscribe(0.0)
+    assert subs.receive(reply(CLOCK_INDEX, value=5.0), 0.1) == [] and subs.state == "connecting"
+    assert [e.kind for e in subs.receive(reply(CLOCK_INDEX, 2), 0.2)] == ["up"]
+
+
 def test_silence_makes_the_link_stale_and_a_reply_brings_it_back() -> None:
     """Oracle: the X-Plane issue (stale after a timeout, re-subscribe after X-Plane restarts: it
     forgets every subscription): no packet for stale_after_s -> 'stale' and every subscription
