@@ -86,6 +86,20 @@ class _Sub:
         return True
 
 
+@dataclass(frozen=True)
+class _Options:
+    port: int
+    """The port to bind (0: any free one; the bound one is ``FakeXPlane.port``)."""
+    beacon_port: int | None
+    beacon_multicast: bool
+    beacon_period_s: float
+    rate_limit_hz: float
+    frame_hz: float
+    requests_per_frame: int
+    unknown_dataref: Literal["zero", "silent"]
+    computer_name: str
+
+
 class FakeXPlane:
     """A fake X-Plane ``version`` (see the module docstring)."""
 
@@ -110,18 +124,23 @@ class FakeXPlane:
     ) -> None:
         if version not in facts.VERSIONS:
             raise ValueError(f"X-Plane version {version!r} is not one of {facts.VERSIONS}")
-        self.version, self.host, self._port_arg = version, host, port
+        self.version, self.host = version, host
         self.catalogue = load_catalogue(version)
         if sim is None:
             env = Environment(origin_lat_rad=math.radians(origin_lat_deg), origin_lon_rad=math.radians(origin_lon_deg))
             sim = Simulation(profile, Scenario(environment=env))
         self.sim = sim
-        self.beacon_port, self.beacon_multicast = beacon_port, beacon_multicast
-        self.beacon_period_s = beacon_period_s if beacon_period_s is not None else facts.fact("beacon_period_s")
-        self.rate_limit_hz, self.frame_hz = rate_limit_hz, frame_hz
-        self.requests_per_frame = requests_per_frame if requests_per_frame is not None else facts.fact("max_rref_requests_per_frame")
-        self.unknown_dataref = unknown_dataref
-        self.computer_name = computer_name
+        self._opt = _Options(
+            port=port,
+            beacon_port=beacon_port,
+            beacon_multicast=beacon_multicast,
+            beacon_period_s=beacon_period_s if beacon_period_s is not None else facts.fact("beacon_period_s"),
+            rate_limit_hz=rate_limit_hz,
+            frame_hz=frame_hz,
+            requests_per_frame=requests_per_frame if requests_per_frame is not None else facts.fact("max_rref_requests_per_frame"),
+            unknown_dataref=unknown_dataref,
+            computer_name=computer_name,
+        )
         self.port = 0
         self.store = DatarefStore()
         self.writes = FlightModelWrites(self.catalogue, sim, self.store)
@@ -158,7 +177,7 @@ class FakeXPlane:
         loop = asyncio.get_running_loop()
         self._sock = sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
-            sock.bind((self.host, self._port_arg))
+            sock.bind((self.host, self._opt.port))
         except OSError:
             sock.close()
             self._sock = None
@@ -166,13 +185,13 @@ class FakeXPlane:
         sock.setblocking(False)
         loop.add_reader(sock.fileno(), self._read_all)
         self.port = int(sock.getsockname()[1])
-        if self.beacon_multicast:
+        if self._opt.beacon_multicast:
             if self.host.startswith("127."):
                 log.warning("bound to %s: its multicast beacon leaves from loopback and may reach no listener (bind 0.0.0.0)", self.host)
             sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 1)
             sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_LOOP, 1)
         self._tasks.append(loop.create_task(self._frames()))
-        if self.beacon_port is not None or self.beacon_multicast:
+        if self._opt.beacon_port is not None or self._opt.beacon_multicast:
             self._tasks.append(loop.create_task(self._beacons()))
         log.info(
             "fake X-Plane %d on %s:%d flying %s (%d engines)", self.version, self.host, self.port, self.sim.profile.name, self.sim.n_engines
@@ -210,7 +229,7 @@ class FakeXPlane:
     # ------------------------------------------------------------------------------- frames
     async def _frames(self) -> None:
         loop = asyncio.get_running_loop()
-        period = 1.0 / self.frame_hz
+        period = 1.0 / self._opt.frame_hz
         t_next = t_prev = loop.time()
         while True:
             t_next += period
@@ -247,11 +266,11 @@ class FakeXPlane:
     def _value(self, path: str) -> float | None:
         v = self.store.read(path)
         if v is None:
-            return 0.0 if self.unknown_dataref == "zero" else None
+            return 0.0 if self._opt.unknown_dataref == "zero" else None
         return max(-F32_MAX, min(F32_MAX, v)) if math.isfinite(v) else v
 
     def _send_replies(self, now: float) -> None:
-        eps = 0.5 / self.frame_hz
+        eps = 0.5 / self._opt.frame_hz
         due: dict[Address, list[tuple[int, float]]] = {}
         for (addr, idx), s in self.subscriptions.items():
             if s.due(now, eps):
@@ -310,16 +329,16 @@ class FakeXPlane:
     async def _beacons(self) -> None:
         minor = 1 if self.version == 10 else 2
         becn = Becn(major=1, minor=minor, host=1, version=INTERNAL_VERSION[self.version], role=1, port=self.port,
-                    computer_name=self.computer_name, raknet_port=RAKNET_PORT if minor >= 2 else None)  # fmt: skip
+                    computer_name=self._opt.computer_name, raknet_port=RAKNET_PORT if minor >= 2 else None)  # fmt: skip
         data = encode(becn, version=self.version)
         loop = asyncio.get_running_loop()
         while True:
             if loop.time() >= self._silent_until:
-                if self.beacon_port is not None:
-                    self._sendto(data, ("127.0.0.1", self.beacon_port))
-                if self.beacon_multicast:
+                if self._opt.beacon_port is not None:
+                    self._sendto(data, ("127.0.0.1", self._opt.beacon_port))
+                if self._opt.beacon_multicast:
                     self._sendto(data, (facts.fact("beacon_group"), facts.fact(f"beacon_port.{self.version}")))
-            await asyncio.sleep(self.beacon_period_s)
+            await asyncio.sleep(self._opt.beacon_period_s)
 
     # ------------------------------------------------------------------------------- inputs
     def handle_datagram(self, data: bytes, addr: Address) -> None:
@@ -339,7 +358,7 @@ class FakeXPlane:
             if m.rate_hz == 0:
                 self._rpos.pop(addr, None)
             else:
-                self._rpos[addr] = _Sub("RPOS", 1.0 / min(m.rate_hz, self.rate_limit_hz, self.frame_hz), 0.0)
+                self._rpos[addr] = _Sub("RPOS", 1.0 / min(m.rate_hz, self._opt.rate_limit_hz, self._opt.frame_hz), 0.0)
         elif isinstance(m, Rese):
             log.info("RESE: every failure recovered")
             self.writes.recover_all()
@@ -349,9 +368,11 @@ class FakeXPlane:
             log.info("%s from %s:%d: not emulated (ignored)", type(m).__name__.upper(), addr[0], addr[1])
 
     def _on_rref(self, m: RrefRequest, addr: Address) -> None:
-        if self._requests_this_frame >= self.requests_per_frame:
+        if self._requests_this_frame >= self._opt.requests_per_frame:
             self.dropped_requests += 1
-            log.debug("RREF %s from %s:%d dropped: more than %d requests this frame", m.dataref, addr[0], addr[1], self.requests_per_frame)
+            log.debug(
+                "RREF %s from %s:%d dropped: more than %d requests this frame", m.dataref, addr[0], addr[1], self._opt.requests_per_frame
+            )
             return
         self._requests_this_frame += 1
         key = (addr, m.index)
@@ -359,7 +380,7 @@ class FakeXPlane:
             if self.subscriptions.pop(key, None) is not None:
                 log.debug("%s:%d unsubscribed index %d (%s)", addr[0], addr[1], m.index, m.dataref)
             return
-        period = 1.0 / min(m.freq_hz, self.rate_limit_hz, self.frame_hz)
+        period = 1.0 / min(m.freq_hz, self._opt.rate_limit_hz, self._opt.frame_hz)
         old = self.subscriptions.get(key)
         if old is None and self.store.read(m.dataref) is None:
             log.info("%s:%d asks for %s, which X-Plane %d does not have", addr[0], addr[1], m.dataref, self.version)
