@@ -16,6 +16,7 @@ from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, OptionList, Select, SelectionList, Static
 
 from console.keys import KEYS, TABS, shown
+from console.units import parse_number
 
 CANCEL = [Binding("escape", "cancel", "Cancel")]
 
@@ -248,9 +249,9 @@ class ManoeuvreDialog(_Dialog):
     def arguments(self) -> dict[str, Any]:
         control = str(self.query_one("#control", Select).value)
         shape = str(self.query_one("#shape", Select).value)
-        amp = _number(self.query_one("#amplitude", Input).value, "amplitude")
-        width = _number(self.query_one("#width", Input).value, "unit width")
-        delay = _number(self.query_one("#delay", Input).value, "delay")
+        amp = parse_number(self.query_one("#amplitude", Input).value, "amplitude")
+        width = parse_number(self.query_one("#width", Input).value, "unit width")
+        delay = parse_number(self.query_one("#delay", Input).value, "delay")
         lo, hi = self._limits.get(control, (-30.0, 30.0))
         if not (abs(amp) > 0.0 and lo <= amp <= hi and lo <= -amp <= hi):
             raise ValueError(f"amplitude must be non-zero and within the {control} travel, ±{min(-lo, hi):.1f} deg")
@@ -259,13 +260,3 @@ class ManoeuvreDialog(_Dialog):
         if not 0.0 <= delay <= 3600.0:
             raise ValueError("delay must be 0..3600 s")
         return {"control": control, "shape": shape, "amplitude": math.radians(amp), "width_s": width, "delay_s": delay}
-
-
-def _number(text: str, what: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"{what}: {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite")
-    return v

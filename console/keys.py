@@ -44,62 +44,40 @@ TABS: tuple[tuple[str, str], ...] = (
 """(id, title) of the screens, in the order of their number keys."""
 
 FORMS = ("loading", "environment")
+FAILURES = ("failures",)
+ENVIRONMENT = ("environment",)
+
+
+def _flight(key: str, action: str, label: str, help: str, *, footer: bool = True, display: str | None = None) -> Key:
+    """A key that changes the flight through the daemon command of the same name as its action."""
+    return Key(key, action, label, help, instructor=True, footer=footer, display=display, command=action)
+
+
+def _panel(key: str, name: str, label: str, help: str, *, screens: tuple[str, ...], instructor: bool = True) -> Key:
+    """A key of some screens only: it runs the shown panel's ``action_<name>``."""
+    return Key(key, f"panel('{name}')", label, help, instructor=instructor, screens=screens)
+
+
+_TIME_SCALE_KEYS = (
+    ("plus", 1, "Faster", "run faster (time scale up one step)", "+"),
+    ("minus", -1, "Slower", "run slower (time scale down one step)", "-"),
+    ("equals_sign", 0, "Real time", "back to real time (x1)", "="),
+)
+"""(key, direction, label, help, display) of the time-scale keys (``action_time_scale``)."""
 
 KEYS: tuple[Key, ...] = (
     *(Key(str(i + 1), f"show_tab('{tid}')", title, f"show the {title} screen", footer=False) for i, (tid, title) in enumerate(TABS)),
     Key("space", "toggle_freeze", "Freeze/Run", "freeze the simulation, or run it again", instructor=True, command="freeze"),
-    Key(
-        "full_stop",
-        "step",
-        "Step",
-        "while frozen: advance 0.1 s of simulated time",
-        instructor=True,
-        footer=False,
-        display=".",
-        command="step",
-    ),
-    Key("s", "snapshot_save", "Snap", "save a snapshot of the whole state under a name", instructor=True, command="snapshot_save"),
-    Key("S", "snapshot_recall", "Recall", "recall a saved snapshot", instructor=True, command="snapshot_recall"),
-    Key("x", "reset", "Reset", "back to the scenario's initial condition (asks first)", instructor=True, command="reset"),
-    Key("t", "trim", "Trim", "trim now at the current speed, altitude and heading", instructor=True, footer=False, command="trim"),
+    _flight("full_stop", "step", "Step", "while frozen: advance 0.1 s of simulated time", footer=False, display="."),
+    _flight("s", "snapshot_save", "Snap", "save a snapshot of the whole state under a name"),
+    _flight("S", "snapshot_recall", "Recall", "recall a saved snapshot"),
+    _flight("x", "reset", "Reset", "back to the scenario's initial condition (asks first)"),
+    _flight("t", "trim", "Trim", "trim now at the current speed, altitude and heading", footer=False),
     Key("r", "toggle_record", "Rec", "start or stop recording to CSV", instructor=True),
-    Key(
-        "m",
-        "manoeuvre",
-        "Manoeuvre",
-        "inject a step, doublet or 3-2-1-1 on elevator, aileron or rudder",
-        instructor=True,
-        command="manoeuvre",
-    ),
-    Key(
-        "plus",
-        "time_scale(1)",
-        "Faster",
-        "run faster (time scale up one step)",
-        instructor=True,
-        footer=False,
-        display="+",
-        command="time_scale",
-    ),
-    Key(
-        "minus",
-        "time_scale(-1)",
-        "Slower",
-        "run slower (time scale down one step)",
-        instructor=True,
-        footer=False,
-        display="-",
-        command="time_scale",
-    ),
-    Key(
-        "equals_sign",
-        "time_scale(0)",
-        "Real time",
-        "back to real time (x1)",
-        instructor=True,
-        footer=False,
-        display="=",
-        command="time_scale",
+    _flight("m", "manoeuvre", "Manoeuvre", "inject a step, doublet or 3-2-1-1 on elevator, aileron or rudder"),
+    *(
+        Key(key, f"time_scale({direction})", label, help, instructor=True, footer=False, display=display, command="time_scale")
+        for key, direction, label, help, display in _TIME_SCALE_KEYS
     ),
     Key("w", "cycle_window", "Window", "strip-chart time window: 30 s, 2 min, 10 min"),
     Key("c", "choose_channels", "Channels", "choose which channels the strip charts plot"),
@@ -108,55 +86,27 @@ KEYS: tuple[Key, ...] = (
     Key("question_mark", "help", "Help", "this list of keys", display="?"),
     Key("q", "quit", "Quit", "leave the console (the daemon keeps running)"),
     # --- keys of some screens only (shown first in the footer while their screen is shown) ---
-    Key(
-        "ctrl+s",
-        "panel('apply')",
-        "Apply",
-        "apply the staged form: the loading, or the whole weather at once",
-        instructor=True,
+    _panel("ctrl+s", "apply", "Apply", "apply the staged form: the loading, or the whole weather at once", screens=FORMS),
+    _panel(
+        "ctrl+r",
+        "revert",
+        "Revert",
+        "refill the form with the daemon's current values (drops the staged edits)",
         screens=FORMS,
+        instructor=False,
     ),
-    Key("ctrl+r", "panel('revert')", "Revert", "refill the form with the daemon's current values (drops the staged edits)", screens=FORMS),
-    Key("f", "panel('fail_now')", "Fail now", "fail the selected item now, in its first mode", instructor=True, screens=("failures",)),
-    Key(
-        "F",
-        "panel('schedule')",
-        "Schedule",
-        "choose the mode, its parameters, a trigger and an end (also enter)",
-        instructor=True,
-        screens=("failures",),
+    _panel("f", "fail_now", "Fail now", "fail the selected item now, in its first mode", screens=FAILURES),
+    _panel("F", "schedule", "Schedule", "choose the mode, its parameters, a trigger and an end (also enter)", screens=FAILURES),
+    _panel("u", "clear", "Clear", "end the selected item's failure and disarm its armed ones", screens=FAILURES),
+    _panel("U", "clear_all", "Clear all", "end every failure and disarm every armed one (asks first)", screens=FAILURES),
+    _panel(
+        "ctrl+n", "add_row", "Add row", "add a wind layer (or a cloud layer, from the clouds) below the focused one", screens=ENVIRONMENT
     ),
-    Key(
-        "u", "panel('clear')", "Clear", "end the selected item's failure and disarm its armed ones", instructor=True, screens=("failures",)
-    ),
-    Key(
-        "U",
-        "panel('clear_all')",
-        "Clear all",
-        "end every failure and disarm every armed one (asks first)",
-        instructor=True,
-        screens=("failures",),
-    ),
-    Key(
-        "ctrl+n",
-        "panel('add_row')",
-        "Add row",
-        "add a wind layer (or a cloud layer, from the clouds) below the focused one",
-        instructor=True,
-        screens=("environment",),
-    ),
-    Key("ctrl+y", "panel('delete_row')", "Del row", "delete the focused wind or cloud layer", instructor=True, screens=("environment",)),
-    Key("p", "panel('preset')", "Preset", "apply a named weather preset (bundled or your own)", instructor=True, screens=("environment",)),
-    Key(
-        "P",
-        "panel('save_preset')",
-        "Save preset",
-        "save the daemon's weather now as your own preset",
-        instructor=True,
-        screens=("environment",),
-    ),
-    Key("g", "panel('gust')", "Gust", "a 1-cosine gust along a body axis", instructor=True, screens=("environment",)),
-    Key("b", "panel('storm')", "Storm", "place or remove a microburst (downdraft and outflow)", instructor=True, screens=("environment",)),
+    _panel("ctrl+y", "delete_row", "Del row", "delete the focused wind or cloud layer", screens=ENVIRONMENT),
+    _panel("p", "preset", "Preset", "apply a named weather preset (bundled or your own)", screens=ENVIRONMENT),
+    _panel("P", "save_preset", "Save preset", "save the daemon's weather now as your own preset", screens=ENVIRONMENT),
+    _panel("g", "gust", "Gust", "a 1-cosine gust along a body axis", screens=ENVIRONMENT),
+    _panel("b", "storm", "Storm", "place or remove a microburst (downdraft and outflow)", screens=ENVIRONMENT),
 )
 
 TIME_SCALES: tuple[float, ...] = (0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)

@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from console.values import number
+
 HISTORY_S = 600.0
 """Longest strip-chart window (10 min)."""
 SAMPLE_HZ = 10.0
@@ -73,11 +75,11 @@ class Store:
     def add_frame(self, frame: dict[str, Any]) -> bool:
         """Take a frame; one without a finite time or a signals map is ignored (False).  Signal
         values that are not numbers become NaN (shown as '----'), so nothing downstream breaks."""
-        t = _number(frame.get("t_s"))
+        t = number(frame.get("t_s"))
         raw = frame.get("signals")
         if not math.isfinite(t) or not isinstance(raw, dict):
             return False
-        sig = {str(k): _number(v) for k, v in raw.items()}
+        sig = {str(k): number(v) for k, v in raw.items()}
         self.latest = {**frame, "t_s": t, "signals": sig}
         self.frames += 1
         if t < self._last_t - 1e-9:  # reset, recall, seek: time went back; start the history again
@@ -99,7 +101,7 @@ class Store:
     def add_event(self, event: dict[str, Any]) -> None:
         self.events.append(event)
         data = event.get("data") if isinstance(event.get("data"), dict) else {}
-        t = _number(event.get("t_s"))
+        t = number(event.get("t_s"))
         if event.get("kind") in MARKED_KINDS and data.get("command") not in UNMARKED_COMMANDS and math.isfinite(t):
             self.markers.append((t, str(data.get("command") or event.get("kind", ""))))
 
@@ -136,13 +138,6 @@ class Store:
         return t, {n: self._v[idx, c] for n, c in cols.items()}
 
 
-def _number(v: Any) -> float:
-    """``v`` as a float, NaN if it is not a real number (bools are not numbers here)."""
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        return math.nan
-    return float(v)
-
-
 _REQUIRED = {
     "stations": ("max_kg",),
     "tanks": ("capacity_kg",),
@@ -167,7 +162,7 @@ def _clean_catalogue(catalogue: Any) -> dict[str, Any]:
         out[key] = [
             e for e in (items if isinstance(items, list) else [])
             if isinstance(e, dict) and isinstance(e.get(_IDENT.get(key, "name")), str)
-            and all(math.isfinite(_number(e.get(n))) for n in numbers)
+            and all(math.isfinite(number(e.get(n))) for n in numbers)
         ]  # fmt: skip
     for key in ("profile", "limits", "surfaces", "geometry"):
         if not isinstance(out.get(key), dict):

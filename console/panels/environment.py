@@ -10,7 +10,6 @@ choices comes from the daemon's weather catalogue.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Awaitable, Callable
 
 from rich.text import Text
@@ -24,6 +23,8 @@ from console.dialogs import ChoiceDialog, ConfirmDialog, NameDialog
 from console.panels import weather_form as wf
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from console.store import Store
+from console.units import parse_number
+from console.values import finite
 from ftelab.client import ClientError, CommandError
 
 PREVIEW_DELAY_S = 0.3
@@ -319,14 +320,16 @@ class EnvironmentPanel(Vertical):
         old = self._filled.vis_unit if self._filled else "km"
         new = str(event.value)
         try:
-            v = float(self._val("vis"))
+            shown = parse_number(self._val("vis"), "visibility")
+            filled = parse_number(self._filled.visibility or "0", "visibility") if self._filled is not None else 0.0
         except ValueError:
-            return
+            return  # not a number yet: the check of the form says so
         if old in wf.VIS_UNITS and new in wf.VIS_UNITS and old != new:
-            self.query_one("#vis", Input).value = wf.fmt(v * wf.VIS_UNITS[old] / wf.VIS_UNITS[new], 3)
+            factor = wf.VIS_UNITS[old] / wf.VIS_UNITS[new]
+            self.query_one("#vis", Input).value = wf.fmt(shown * factor, 3)
             if self._filled is not None:
                 self._filled.vis_unit = new
-                self._filled.visibility = wf.fmt(float(self._filled.visibility or "0") * wf.VIS_UNITS[old] / wf.VIS_UNITS[new], 3)
+                self._filled.visibility = wf.fmt(filled * factor, 3)
 
     def _cancel_preview(self) -> None:
         """Drop a pending or running preview: its verdict would be about a form that a newer check
@@ -607,11 +610,4 @@ class EnvironmentPanel(Vertical):
                 done = "Storm cell removed" if args.get("clear") else "Storm cell placed"
                 app.command("storm", done=done, then=lambda _r: self.refresh_from_daemon(), **args)
 
-        north, east = values.get("north_m"), values.get("east_m")
-        app.push_screen(
-            StormDialog(
-                north if isinstance(north, float) and math.isfinite(north) else None,
-                east if isinstance(east, float) and math.isfinite(east) else None,
-            ),
-            place,
-        )
+        app.push_screen(StormDialog(finite(values.get("north_m")), finite(values.get("east_m"))), place)

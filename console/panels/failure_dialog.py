@@ -19,7 +19,7 @@ from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.widgets import Button, Input, Label, Select, Static
 
 from console.dialogs import CANCEL, SubmitDialog
-from console.units import DEG, FT, KT, parse_number
+from console.units import DEG, FT, KT, parse_number, parse_whole
 
 PARAM_UNITS: dict[str, tuple[str, float]] = {"rad": ("deg", DEG), "rad/s": ("deg/s", DEG), "%": ("%", 1.0), "1": ("", 1.0)}
 """SI unit of a mode parameter -> (FTE unit, factor: display = SI * factor)."""
@@ -150,10 +150,10 @@ def schedule_arguments(
         mtbf = parse_number(fields.get("mtbf", ""), "MTBF")
         if not 1.0 <= mtbf <= 1e9:
             raise ValueError(f"MTBF must be 1..1e9 s, got {mtbf:g}")
-        seed = parse_number(fields.get("seed", "") or "0", "seed")
-        if seed != int(seed) or not 0 <= seed <= SEED_MAX:
+        seed = parse_whole(fields.get("seed", "").strip() or "0", "seed")
+        if not 0 <= seed <= SEED_MAX:
             raise ValueError(f"seed must be a whole number 0..{SEED_MAX}")
-        args.update(mtbf_s=mtbf, seed=int(seed))
+        args.update(mtbf_s=mtbf, seed=seed)
     elif start != "now":
         raise ValueError(f"unknown start {start!r}")
     if end == "until":

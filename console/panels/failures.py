@@ -22,16 +22,13 @@ from textual.widgets import DataTable, Static
 from console.dialogs import ConfirmDialog
 from console.panels.failure_dialog import SIGNALS, FailureItem, ScheduleDialog, crossing_signals, failure_items, param_display
 from console.store import Store
+from console.values import finite
 from ftelab.client import ClientError, CommandError
 
 POLL_S = 0.5
 SYSTEMS = ("engines", "flight controls", "instruments")
 
 Send = Callable[..., Awaitable[dict[str, Any]]]
-
-
-def _num(v: Any) -> float | None:
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
 
 
 def _t(v: float) -> str:
@@ -41,15 +38,15 @@ def _t(v: float) -> str:
 
 def trigger_text(e: dict[str, Any]) -> str:
     """When an armed failure starts and ends, in FTE units (from its ``fail`` arguments)."""
-    if _num(e.get("at_s")) is not None:
+    if finite(e.get("at_s")) is not None:
         start = f"at t = {_t(e['at_s'])} s"
-    elif _num(e.get("after_s")) is not None:
+    elif finite(e.get("after_s")) is not None:
         start = f"after {_t(e['after_s'])} s"
-    elif isinstance(e.get("signal"), str) and _num(e.get("value")) is not None:
+    elif isinstance(e.get("signal"), str) and finite(e.get("value")) is not None:
         name, unit, factor = SIGNALS.get(e["signal"], (e["signal"], "SI", 1.0))
         verb = "falls below" if e.get("sense") == "falling" else "rises above"
         start = f"when {name} {verb} {e['value'] * factor:.5g} {unit}"
-    elif _num(e.get("mtbf_s")) is not None:
+    elif finite(e.get("mtbf_s")) is not None:
         start = f"random, MTBF {e['mtbf_s']:g} s, seed {e.get('seed', 0)}"
     else:
         start = str(e.get("trigger") or "now")
@@ -57,9 +54,9 @@ def trigger_text(e: dict[str, Any]) -> str:
 
 
 def end_text(e: dict[str, Any]) -> str:
-    if _num(e.get("until_s")) is not None:
+    if finite(e.get("until_s")) is not None:
         return f", until t = {_t(e['until_s'])} s"
-    if _num(e.get("for_s")) is not None:
+    if finite(e.get("for_s")) is not None:
         return f", for {_t(e['for_s'])} s"
     return ""
 
@@ -70,7 +67,7 @@ def mode_text(e: dict[str, Any], items: dict[str, FailureItem]) -> str:
     item = items.get(str(e.get("id")))
     parts = [mode.replace("_", " ")]
     for p in item.modes.get(mode, ()) if item else ():
-        v = _num(e.get(p["name"]))
+        v = finite(e.get(p["name"]))
         if v is not None:
             _, unit, factor = param_display(p)
             parts.append(f"{v * factor:+.3g}" if p["name"] == "direction" else f"{v * factor:.4g} {unit}".rstrip())
@@ -179,12 +176,12 @@ class FailuresPanel(Horizontal):
             return
         self.listing = {k: [e for e in listing.get(k) or [] if isinstance(e, dict)] for k in ("armed", "active")}
         # the countdowns refer to the daemon's sim time of the reply (older daemons: the last frame)
-        given = _num(listing.get("t_s"))
-        self._listing_t = given if given is not None else _num((self.store.latest or {}).get("t_s"))
+        given = finite(listing.get("t_s"))
+        self._listing_t = given if given is not None else finite((self.store.latest or {}).get("t_s"))
         self._show_listing()
 
     def _elapsed(self) -> float:
-        now = _num((self.store.latest or {}).get("t_s"))
+        now = finite((self.store.latest or {}).get("t_s"))
         return max(0.0, now - self._listing_t) if now is not None and self._listing_t is not None else 0.0
 
     def update_view(self) -> None:
@@ -202,8 +199,8 @@ class FailuresPanel(Horizontal):
             t.add_column("since", no_wrap=True)
             t.add_column("ends in", justify="right", no_wrap=True)
             for e in active:
-                ends = _num(e.get("ends_in_s"))
-                since = _num(e.get("since_s"))
+                ends = finite(e.get("ends_in_s"))
+                since = finite(e.get("since_s"))
                 t.add_row(
                     str(e.get("id")),
                     mode_text(e, self.items),
@@ -222,7 +219,7 @@ class FailuresPanel(Horizontal):
             a.add_column("trigger")
             a.add_column("fires in", justify="right", no_wrap=True)
             for e in armed:
-                fires = _num(e.get("fires_in_s"))
+                fires = finite(e.get("fires_in_s"))
                 a.add_row(
                     str(e.get("uid", "")),
                     str(e.get("id")),
@@ -282,7 +279,7 @@ class FailuresPanel(Horizontal):
         it = self._item_or_say()
         if it is None:
             return
-        now = _num((self.store.latest or {}).get("t_s")) or 0.0
+        now = finite((self.store.latest or {}).get("t_s")) or 0.0
         app: Any = self.app
 
         def arm(args: dict[str, Any] | None) -> None:

@@ -9,7 +9,6 @@ confirmation here.
 from __future__ import annotations
 
 import functools
-import math
 from typing import Any, Awaitable, Callable
 
 from textual.app import ComposeResult
@@ -20,6 +19,7 @@ from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
 from console.store import Store
+from console.units import parse_number
 from console.widgets.envelope import CgEnvelope
 from ftelab.client import ClientError, CommandError
 
@@ -108,24 +108,17 @@ class LoadingPanel(Horizontal):
         for prefix, key, items in (("payload", "payload_kg", cat.get("stations", [])), ("fuel", "fuel_kg", cat.get("tanks", []))):
             masses = {}
             for i, item in enumerate(items):
-                text = self.query_one(f"#{prefix}-{i}", Input).value.strip()
-                try:
-                    kg = float(text)
-                except ValueError:
-                    raise ValueError(f"{item['name']}: {text!r} is not a mass in kg") from None
+                kg = parse_number(self.query_one(f"#{prefix}-{i}", Input).value, item["name"], expected="a mass in kg")
                 limit = item.get("max_kg", item.get("capacity_kg"))
-                if not (math.isfinite(kg) and 0.0 <= kg <= limit):
+                if not 0.0 <= kg <= limit:
                     raise ValueError(f"{item['name']}: {kg:g} kg is outside 0..{limit:g} kg")
                 masses[item["name"]] = kg
             if masses:
                 args[key] = masses
         cg = self.query_one("#cg", Input).value.strip()
         if cg:
-            try:
-                frac = float(cg) / 100.0
-            except ValueError:
-                raise ValueError(f"CG: {cg!r} is not a % MAC value") from None
-            if not (math.isfinite(frac) and -1.0 <= frac <= 2.0):
+            frac = parse_number(cg, "CG", expected="a % MAC value") / 100.0
+            if not -1.0 <= frac <= 2.0:
                 raise ValueError(f"CG: {cg} % MAC is outside -100..200")
             args["cg_x_mac"] = frac
         return args

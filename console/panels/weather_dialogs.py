@@ -3,7 +3,6 @@ the daemon command's arguments in SI (``gust``, ``storm``); a bad value is refus
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from textual.app import ComposeResult
@@ -12,6 +11,7 @@ from textual.widgets import Button, Input, Label, Select, Static
 
 from console.dialogs import SubmitDialog
 from console.units import parse_number
+from console.values import finite
 from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_FPS, MPS_PER_KT
 
 SPEED_UNITS = {"kt": MPS_PER_KT, "ft/s": MPS_PER_FPS, "m/s": 1.0}
@@ -134,8 +134,8 @@ class StormDialog(_FormDialog):
 
     def __init__(self, north_m: float | None, east_m: float | None) -> None:
         super().__init__()
-        self._north = north_m if north_m is not None and math.isfinite(north_m) else 0.0
-        self._east = east_m if east_m is not None and math.isfinite(east_m) else 0.0
+        self._north = finite(north_m) or 0.0
+        self._east = finite(east_m) or 0.0
 
     def compose(self) -> ComposeResult:
         with Vertical():

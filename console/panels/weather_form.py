@@ -13,7 +13,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from console.units import parse_number
+from console.units import parse_number, parse_whole
+from console.values import mapping, number
 from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, PA_PER_HPA, RAD_PER_DEG
 
 VIS_UNITS: dict[str, float] = {"m": 1.0, "km": 1000.0, "sm": 5280.0 * M_PER_FT, "nmi": M_PER_NMI}
@@ -66,15 +67,6 @@ def fmt(v: float, digits: int = 3) -> str:
     return f"{r:.10g}" if r != 0 else "0"
 
 
-def _f(m: dict[str, Any], key: str, default: float = math.nan) -> float:
-    v = m.get(key)
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else default
-
-
-def _map(v: Any) -> dict[str, Any]:
-    return v if isinstance(v, dict) else {}
-
-
 def weather_of(reply: Any) -> dict[str, Any] | None:
     """The SI weather map in a daemon reply (``weather_get``, ``weather``, ``weather_preset``):
     its ``weather`` entry, or the reply itself when it is the map."""
@@ -91,37 +83,39 @@ def weather_of(reply: Any) -> dict[str, Any] | None:
 def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     """The form's texts for the daemon's weather (the SI mapping of ``weather_to_mapping``)."""
     fv = FormValues(vis_unit=vis_unit if vis_unit in VIS_UNITS else "km")
-    s = _map(w.get("surface"))
+    s = mapping(w.get("surface"))
     if s:
-        fv.surface_from = fmt(_f(s, "from_rad", 0.0) * DEG_PER_RAD, 1)
-        fv.surface_speed = fmt(_f(s, "speed_mps", 0.0) * KT_PER_MPS, 2)
+        fv.surface_from = fmt(number(s.get("from_rad"), 0.0) * DEG_PER_RAD, 1)
+        fv.surface_speed = fmt(number(s.get("speed_mps"), 0.0) * KT_PER_MPS, 2)
     for x in w.get("layers") or []:
-        x = _map(x)
+        x = mapping(x)
         fv.layers.append(
             (
-                fmt(_f(x, "alt_m", 0.0) * FT_PER_M, 0),
-                fmt(_f(x, "from_rad", 0.0) * DEG_PER_RAD, 1),
-                fmt(_f(x, "speed_mps", 0.0) * KT_PER_MPS, 2),
+                fmt(number(x.get("alt_m"), 0.0) * FT_PER_M, 0),
+                fmt(number(x.get("from_rad"), 0.0) * DEG_PER_RAD, 1),
+                fmt(number(x.get("speed_mps"), 0.0) * KT_PER_MPS, 2),
             )
         )
-    t = _map(w.get("turbulence"))
+    t = mapping(w.get("turbulence"))
     fv.spec = str(t.get("spec", "8785c"))
-    fv.seed = str(int(_f(t, "seed", 0.0)))
+    fv.seed = str(int(number(t.get("seed"), 0.0)))
     if "w20_mps" in t or "poe" in t:
         fv.intensity = EXPLICIT
-        fv.w20 = fmt(_f(t, "w20_mps", 0.0) * KT_PER_MPS, 2)
-        fv.poe = f"{_f(t, 'poe', 1e-3):g}"
+        fv.w20 = fmt(number(t.get("w20_mps"), 0.0) * KT_PER_MPS, 2)
+        fv.poe = f"{number(t.get('poe'), 1e-3):g}"
     else:
         fv.intensity = str(t.get("intensity", "none"))
-    fv.isa = fmt(_f(w, "isa_dev_k", 0.0), 2)
-    fv.qnh = fmt(_f(w, "qnh_pa", 101325.0) / PA_PER_HPA, 2)
-    fv.visibility = fmt(_f(w, "visibility_m", 40000.0) / VIS_UNITS[fv.vis_unit], 3)
+    fv.isa = fmt(number(w.get("isa_dev_k"), 0.0), 2)
+    fv.qnh = fmt(number(w.get("qnh_pa"), 101325.0) / PA_PER_HPA, 2)
+    fv.visibility = fmt(number(w.get("visibility_m"), 40000.0) / VIS_UNITS[fv.vis_unit], 3)
     fv.precipitation = str(w.get("precipitation", "none"))
     fv.precipitation_type = str(w.get("precipitation_type", "rain"))
-    fv.thunderstorm = str(int(_f(w, "thunderstorm", 0.0)))
+    fv.thunderstorm = str(int(number(w.get("thunderstorm"), 0.0)))
     for c in w.get("clouds") or []:
-        c = _map(c)
-        fv.clouds.append((fmt(_f(c, "base_m", 0.0) * FT_PER_M, 0), fmt(_f(c, "tops_m", 0.0) * FT_PER_M, 0), str(c.get("cover", "few"))))
+        c = mapping(c)
+        fv.clouds.append(
+            (fmt(number(c.get("base_m"), 0.0) * FT_PER_M, 0), fmt(number(c.get("tops_m"), 0.0) * FT_PER_M, 0), str(c.get("cover", "few")))
+        )
     return fv
 
 
@@ -152,59 +146,45 @@ class Ranges:
         return tuple(c) if isinstance(c, list) and c else default
 
 
-def _rows(rows: list[Row], what: str) -> list[tuple[int, Row]]:
-    """The rows with something in them (a row left wholly blank is ignored), numbered from 1."""
+Column = tuple[str, str, float, str]
+"""A number column of a layer table: (catalogue name, title, SI per display unit, display unit)."""
+WIND_COLUMNS: tuple[Column, ...] = (
+    ("layers[].alt", "altitude", M_PER_FT, "ft"),
+    ("layers[].from", "direction", RAD_PER_DEG, "deg"),
+    ("layers[].speed", "speed", MPS_PER_KT, "kt"),
+)
+CLOUD_COLUMNS: tuple[Column, ...] = (("clouds[].base", "base", M_PER_FT, "ft"), ("clouds[].tops", "tops", M_PER_FT, "ft"))
+
+
+def _table(rows: list[Row], columns: tuple[Column, ...], ranges: Ranges, *, what: str, most: int) -> list[tuple[int, list[float], Row]]:
+    """The rows with something in them (a row left wholly blank is ignored), numbered from 1, with
+    their number columns parsed and within the catalogue's ranges; ValueError names the first bad
+    field, or says there are more rows than the catalogue's (else ``most``) limit."""
+    filled = [(i, row) for i, row in enumerate(rows, 1) if any(str(c).strip() for c in row)]
+    limit = ranges.max_items(columns[0][0], most)
+    if len(filled) > limit:
+        raise ValueError(f"{len(filled)} {what}s; at most {limit}")
     out = []
-    for i, row in enumerate(rows, 1):
-        if not any(str(c).strip() for c in row[:2]) and not str(row[2]).strip():
-            continue
-        out.append((i, row))
+    for i, row in filled:
+        values = [parse_number(text, f"{what} {i} {title}") for text, (_, title, _, _) in zip(row, columns)]
+        for v, (name, title, factor, unit) in zip(values, columns):
+            ranges.check(name, v, factor, unit, f"{what} {i} {title}")
+        out.append((i, values, row))
     return out
 
 
 def weather_from_form(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
     """The ``weather`` command's map from the form; ValueError names the first bad field."""
-    out: dict[str, Any] = {}
-    isa = parse_number(fv.isa, "ISA deviation")
-    ranges.check("isa_dev", isa, 1.0, "K", "ISA deviation")
-    out["isa_dev_k"] = isa
-    qnh = parse_number(fv.qnh, "QNH")
-    ranges.check("qnh", qnh, PA_PER_HPA, "hPa", "QNH")
-    out["qnh_hpa"] = qnh
-    if fv.vis_unit not in VIS_UNITS:
-        raise ValueError(f"visibility unit {fv.vis_unit!r} is not one of {', '.join(VIS_UNITS)}")
-    vis = parse_number(fv.visibility, "visibility")
-    ranges.check("visibility", vis, VIS_UNITS[fv.vis_unit], fv.vis_unit, "visibility")
-    out[f"visibility_{fv.vis_unit}"] = vis
-    out["precipitation"] = _choice(fv.precipitation, ranges.choices("precipitation", PRECIPITATIONS), "precipitation")
-    out["precipitation_type"] = _choice(
-        fv.precipitation_type, ranges.choices("precipitation_type", PRECIPITATION_TYPES), "precipitation type"
-    )
-    try:
-        level = int(fv.thunderstorm)
-    except ValueError:
-        raise ValueError(f"thunderstorm level {fv.thunderstorm!r} is not 0..3") from None
-    if not 0 <= level <= 3:
-        raise ValueError(f"thunderstorm level must be 0..3, got {level}")
-    out["thunderstorm"] = level
+    out = _atmosphere(fv, ranges)
     if fv.surface_from.strip() or fv.surface_speed.strip():
         wfrom = parse_number(fv.surface_from, "surface wind direction")
         speed = parse_number(fv.surface_speed, "surface wind speed")
         ranges.check("surface.from", wfrom, RAD_PER_DEG, "deg", "surface wind direction")
         ranges.check("surface.speed", speed, MPS_PER_KT, "kt", "surface wind speed")
         out["surface"] = {"from_deg": wfrom, "speed_kt": speed}
-    layers = []
+    layers: list[dict[str, Any]] = []
     last: tuple[int, float] | None = None
-    rows = _rows(fv.layers, "wind layer")
-    if len(rows) > ranges.max_items("layers[].alt", MAX_LAYERS):
-        raise ValueError(f"{len(rows)} wind layers; at most {ranges.max_items('layers[].alt', MAX_LAYERS)}")
-    for i, (alt_t, from_t, speed_t) in rows:
-        alt = parse_number(alt_t, f"wind layer {i} altitude")
-        wfrom = parse_number(from_t, f"wind layer {i} direction")
-        speed = parse_number(speed_t, f"wind layer {i} speed")
-        ranges.check("layers[].alt", alt, M_PER_FT, "ft", f"wind layer {i} altitude")
-        ranges.check("layers[].from", wfrom, RAD_PER_DEG, "deg", f"wind layer {i} direction")
-        ranges.check("layers[].speed", speed, MPS_PER_KT, "kt", f"wind layer {i} speed")
+    for i, (alt, wfrom, speed), _ in _table(fv.layers, WIND_COLUMNS, ranges, what="wind layer", most=MAX_LAYERS):
         if last is not None and not alt > last[1]:
             raise ValueError(
                 f"wind layers out of order: layer {i} at {alt:g} ft is not above "
@@ -213,11 +193,50 @@ def weather_from_form(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
         last = (i, alt)
         layers.append({"alt_ft": alt, "from_deg": wfrom, "speed_kt": speed})
     out["layers"] = layers
+    out["turbulence"] = _turbulence(fv, ranges)
+    clouds: list[dict[str, Any]] = []
+    prev: tuple[int, float] | None = None
+    covers = ranges.choices("clouds[].cover", COVERS)
+    for i, (base, tops), row in _table(fv.clouds, CLOUD_COLUMNS, ranges, what="cloud layer", most=MAX_CLOUDS):
+        if not tops > base:
+            raise ValueError(f"cloud layer {i}: tops {tops:g} ft must be above the base {base:g} ft")
+        if prev is not None and not base > prev[1]:
+            raise ValueError(f"cloud layers out of order: layer {i} base {base:g} ft is not above layer {prev[0]}'s {prev[1]:g} ft")
+        prev = (i, base)
+        clouds.append({"base_ft": base, "tops_ft": tops, "cover": _choice(row[2], covers, f"cloud layer {i} cover")})
+    out["clouds"] = clouds
+    return out
+
+
+def _atmosphere(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
+    """ISA deviation, QNH, visibility, precipitation and thunderstorm of the ``weather`` map."""
+    isa = parse_number(fv.isa, "ISA deviation")
+    ranges.check("isa_dev", isa, 1.0, "K", "ISA deviation")
+    qnh = parse_number(fv.qnh, "QNH")
+    ranges.check("qnh", qnh, PA_PER_HPA, "hPa", "QNH")
+    if fv.vis_unit not in VIS_UNITS:
+        raise ValueError(f"visibility unit {fv.vis_unit!r} is not one of {', '.join(VIS_UNITS)}")
+    vis = parse_number(fv.visibility, "visibility")
+    ranges.check("visibility", vis, VIS_UNITS[fv.vis_unit], fv.vis_unit, "visibility")
+    precipitation = _choice(fv.precipitation, ranges.choices("precipitation", PRECIPITATIONS), "precipitation")
+    kind = _choice(fv.precipitation_type, ranges.choices("precipitation_type", PRECIPITATION_TYPES), "precipitation type")
+    level = parse_whole(fv.thunderstorm, "thunderstorm level")
+    if not 0 <= level <= 3:
+        raise ValueError(f"thunderstorm level must be 0..3, got {level}")
+    return {
+        "isa_dev_k": isa,
+        "qnh_hpa": qnh,
+        f"visibility_{fv.vis_unit}": vis,
+        "precipitation": precipitation,
+        "precipitation_type": kind,
+        "thunderstorm": level,
+    }
+
+
+def _turbulence(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
+    """The ``turbulence`` part of the ``weather`` map: an intensity, or W20 and a probability of exceedance."""
     spec = _choice(fv.spec, ranges.choices("turbulence.spec", SPECS), "turbulence spec")
-    try:
-        seed = int(fv.seed.strip() or "0")
-    except ValueError:
-        raise ValueError(f"turbulence seed {fv.seed!r} is not a whole number") from None
+    seed = parse_whole(fv.seed.strip() or "0", "turbulence seed")
     ranges.check("turbulence.seed", float(seed), 1.0, "", "turbulence seed")
     turb: dict[str, Any] = {"spec": spec, "seed": seed}
     if fv.intensity == EXPLICIT:
@@ -230,27 +249,7 @@ def weather_from_form(fv: FormValues, ranges: Ranges) -> dict[str, Any]:
         turb.update(intensity="none", w20_kt=w20, poe=poe)
     else:
         turb["intensity"] = _choice(fv.intensity, ranges.choices("turbulence.intensity", INTENSITIES), "turbulence intensity")
-    out["turbulence"] = turb
-    clouds = []
-    prev: tuple[int, float] | None = None
-    rows = _rows(fv.clouds, "cloud layer")
-    if len(rows) > ranges.max_items("clouds[].base", MAX_CLOUDS):
-        raise ValueError(f"{len(rows)} cloud layers; at most {ranges.max_items('clouds[].base', MAX_CLOUDS)}")
-    for i, (base_t, tops_t, cover) in rows:
-        base = parse_number(base_t, f"cloud layer {i} base")
-        tops = parse_number(tops_t, f"cloud layer {i} tops")
-        ranges.check("clouds[].base", base, M_PER_FT, "ft", f"cloud layer {i} base")
-        ranges.check("clouds[].tops", tops, M_PER_FT, "ft", f"cloud layer {i} tops")
-        if not tops > base:
-            raise ValueError(f"cloud layer {i}: tops {tops:g} ft must be above the base {base:g} ft")
-        if prev is not None and not base > prev[1]:
-            raise ValueError(f"cloud layers out of order: layer {i} base {base:g} ft is not above layer {prev[0]}'s {prev[1]:g} ft")
-        prev = (i, base)
-        clouds.append(
-            {"base_ft": base, "tops_ft": tops, "cover": _choice(cover, ranges.choices("clouds[].cover", COVERS), f"cloud layer {i} cover")}
-        )
-    out["clouds"] = clouds
-    return out
+    return turb
 
 
 def _choice(v: str, choices: tuple[Any, ...], what: str) -> str:
@@ -264,20 +263,22 @@ def summary(w: dict[str, Any] | None) -> str:
     if not w:
         return "unknown"
     parts = []
-    s = _map(w.get("surface"))
+    s = mapping(w.get("surface"))
     if s:
-        parts.append(f"sfc {fmt(_f(s, 'from_rad', 0.0) * DEG_PER_RAD, 0)}°/{fmt(_f(s, 'speed_mps', 0.0) * KT_PER_MPS, 0)} kt")
+        parts.append(
+            f"sfc {fmt(number(s.get('from_rad'), 0.0) * DEG_PER_RAD, 0)}°/{fmt(number(s.get('speed_mps'), 0.0) * KT_PER_MPS, 0)} kt"
+        )
     layers = w.get("layers") or []
     if layers:
         parts.append(f"{len(layers)} wind layer{'s' if len(layers) != 1 else ''}")
     if not parts:
         parts.append("no wind")
-    t = _map(w.get("turbulence"))
+    t = mapping(w.get("turbulence"))
     if t.get("intensity", "none") != "none":
         parts.append(f"{t['intensity']} turbulence")
     elif "w20_mps" in t:
-        parts.append(f"turbulence W20 {fmt(_f(t, 'w20_mps', 0.0) * KT_PER_MPS, 0)} kt")
-    parts.append(f"ISA{_f(w, 'isa_dev_k', 0.0):+g}")
-    parts.append(f"QNH {fmt(_f(w, 'qnh_pa', 101325.0) / PA_PER_HPA, 1)}")
-    parts.append(f"vis {fmt(_f(w, 'visibility_m', 40000.0) / 1000.0, 1)} km")
+        parts.append(f"turbulence W20 {fmt(number(t.get('w20_mps'), 0.0) * KT_PER_MPS, 0)} kt")
+    parts.append(f"ISA{number(w.get('isa_dev_k'), 0.0):+g}")
+    parts.append(f"QNH {fmt(number(w.get('qnh_pa'), 101325.0) / PA_PER_HPA, 1)}")
+    parts.append(f"vis {fmt(number(w.get('visibility_m'), 40000.0) / 1000.0, 1)} km")
     return ", ".join(parts)

@@ -10,7 +10,8 @@ from typing import Any, Mapping
 from rich.text import Text
 
 from console.braille import Canvas, Sprite, rotate
-from console.widgets.drawing import LADDER, NA, SYMBOL, num, show, text_centered
+from console.values import finite
+from console.widgets.drawing import LADDER, NA, SYMBOL, show, text_centered
 
 HORIZON = "bold bright_white"
 SKY, GROUND = "#1d4f91", "#6b4a24"
@@ -35,7 +36,7 @@ def attitude_canvas(values: Mapping[str, Any], width: int, height: int) -> Canva
     att_rows = height - 1 if height >= 6 else height
     c = Canvas(width, att_rows)
     cx, cy, ppd, radius = attitude_geometry(width, height)
-    phi, theta = num(values, "phi_rad"), num(values, "theta_rad")
+    phi, theta = finite(values.get("phi_rad")), finite(values.get("theta_rad"))
     if phi is not None and theta is not None:
         ux, uy = math.cos(phi), math.sin(phi)  # along the horizon (x right, y up)
         nx, ny = -uy, ux  # towards the sky

@@ -1,16 +1,17 @@
-"""Shared pieces of the console's drawings: the palette, tolerant readers of signals and of the
-catalogue, text placement on a canvas and one-line text bars.
+"""Shared pieces of the console's drawings: the palette, a signal in its display unit, text placement
+on a canvas and one-line text bars.
 
-Nothing here raises on bad data: a missing or non-finite signal is None and reads "----".
+Nothing here raises on bad data: a missing or non-finite signal (:func:`console.values.finite`) is
+None and reads "----".
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any, Mapping
 
 from console.braille import Canvas
 from console.units import Q
+from console.values import finite
 
 NA = "----"
 TITLE = "bold cyan"
@@ -19,32 +20,9 @@ SYMBOL = "bold yellow"
 BUG = "bold magenta"
 
 
-def num(values: Mapping[str, Any], name: str) -> float | None:
-    """A finite float signal or None (absent, NaN, not a number)."""
-    try:
-        v = float(values.get(name))  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        return None
-    return v + 0.0 if math.isfinite(v) else None  # + 0.0 turns -0.0 into 0.0 (no "-0" readouts)
-
-
-def section(mapping: Mapping[str, Any], *keys: str) -> Mapping[str, Any]:
-    """A nested part of the catalogue (``section(cat, "limits", "cg_envelope")``), {} if absent or not a map."""
-    for key in keys:
-        part = mapping.get(key) if isinstance(mapping, Mapping) else None
-        mapping = part if isinstance(part, Mapping) else {}
-    return mapping
-
-
-def items(mapping: Mapping[str, Any], key: str) -> list[Any]:
-    """A list in the catalogue (``items(cat, "engines")``), [] if absent or not a list."""
-    part = mapping.get(key) if isinstance(mapping, Mapping) else None
-    return list(part) if isinstance(part, (list, tuple)) else []
-
-
 def show(values: Mapping[str, Any], name: str) -> str:
     """The signal in its display unit, as the units table formats it (stripped), or '----'."""
-    return Q[name].text(num(values, name)).strip()
+    return Q[name].text(finite(values.get(name))).strip()
 
 
 def wrap360(deg: float) -> int:

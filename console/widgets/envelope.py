@@ -11,8 +11,9 @@ from rich.text import Text
 
 from console.braille import Canvas
 from console.store import Store
+from console.values import finite, items, section
 from console.widgets.canvas_widget import CanvasWidget
-from console.widgets.drawing import NA, TITLE, items, num, section
+from console.widgets.drawing import NA, TITLE
 
 EDGE = "bold white"
 MAX_MASS = "red"
@@ -43,14 +44,10 @@ def envelope_of(catalogue: Mapping[str, Any]) -> Envelope | None:
     masses, fwd, aft = items(env, "mass_kg"), items(env, "forward_mac"), items(env, "aft_mac")
     if not masses or len(fwd) != len(masses) or len(aft) != len(masses):
         return None
-
-    def opt(v: Any) -> float | None:
-        return num({"v": v}, "v")
-
-    ms = tuple(opt(m) for m in masses)
+    ms = tuple(finite(m) for m in masses)
     if any(m is None for m in ms):
         return None
-    return Envelope(tuple(float(m) for m in ms if m is not None), tuple(opt(v) for v in fwd), tuple(opt(v) for v in aft))
+    return Envelope(tuple(m for m in ms if m is not None), tuple(finite(v) for v in fwd), tuple(finite(v) for v in aft))
 
 
 def limits_at(env: Envelope, mass_kg: float) -> tuple[float | None, float | None] | None:
@@ -102,8 +99,8 @@ def envelope_canvas(
     c = Canvas(width, height)
     c.text(0, 0, "CG ENVELOPE  mass kg vs CG % MAC"[:width], TITLE)
     env = envelope_of(catalogue)
-    max_mass = num(section(catalogue, "limits"), "max_mass_kg")
-    mass, cg = num(values, "mass_kg"), num(values, "cg_x_mac")
+    max_mass = finite(section(catalogue, "limits").get("max_mass_kg"))
+    mass, cg = finite(values.get("mass_kg")), finite(values.get("cg_x_mac"))
     now_in = inside_envelope(env, mass, cg)
     legend = [f"{NOW_MARK} now {_txt(mass, cg)}" + ("" if now_in is None else ("  inside" if now_in else "  OUTSIDE"))]
     if preview is not None:
@@ -185,7 +182,7 @@ class CgEnvelope(CanvasWidget):
 
     def set_preview(self, mass_kg: float | None, cg_x_mac: float | None, ok: bool) -> None:
         """Show (or, with both None, clear) a loading being prepared: green if ``ok``, red if not."""
-        m, c = num({"v": mass_kg}, "v"), num({"v": cg_x_mac}, "v")
+        m, c = finite(mass_kg), finite(cg_x_mac)
         self.preview = None if m is None and c is None else Preview(m, c, bool(ok))
         self.refresh()
 

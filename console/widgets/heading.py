@@ -8,7 +8,8 @@ from functools import lru_cache
 from typing import Any, Mapping
 
 from console.braille import Canvas, Sprite
-from console.widgets.drawing import BUG, LADDER, NA, SYMBOL, TITLE, num, show, text_centered, text_right, wrap360
+from console.values import finite
+from console.widgets.drawing import BUG, LADDER, NA, SYMBOL, TITLE, show, text_centered, text_right, wrap360
 
 _CARD = {0: "N", 90: "E", 180: "S", 270: "W"}
 
@@ -17,7 +18,7 @@ def heading_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas
     """A heading-up compass rose (when there is room) or a heading tape, with the magenta
     ground-track bug.  psi and track are true, clockwise from north."""
     c = Canvas(width, height)
-    psi, trk = num(values, "psi_rad"), num(values, "track_rad")
+    psi, trk = finite(values.get("psi_rad")), finite(values.get("track_rad"))
     hdg = None if psi is None else math.degrees(psi)
     tdeg = None if trk is None else math.degrees(trk)
     drift = None if hdg is None or tdeg is None else (tdeg - hdg + 180.0) % 360.0 - 180.0

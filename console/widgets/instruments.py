@@ -20,6 +20,7 @@ from typing import Any, Mapping
 from rich.text import Text
 
 from console.braille import Mosaic
+from console.values import finite
 from console.widgets.attitude import attitude_canvas
 from console.widgets.canvas_widget import CanvasWidget
 from console.widgets.heading import heading_canvas
@@ -79,8 +80,8 @@ def cockpit_values(values: Mapping[str, Any]) -> Mapping[str, Any]:
         return values
     out = dict(values)
     for true, ind in COCKPIT_SIGNALS.items():
-        v = values.get(ind)
-        if isinstance(v, (int, float)) and math.isfinite(v):  # a source without indications (NaN) keeps the true value
+        v = finite(values.get(ind))
+        if v is not None:  # a source without indications (NaN) keeps the true value
             out[true] = v
     return out
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any
 
@@ -10,6 +9,7 @@ from rich.text import Text
 from textual.widget import Widget
 
 from console.store import Store
+from console.values import mapping, number
 
 
 class StatusBar(Widget):
@@ -28,8 +28,8 @@ class StatusBar(Widget):
         f = st.latest or {}
         cat = st.catalogue
         narrow = self.size.width < 120
-        profile = _map(cat.get("profile"))
-        name = (profile.get("name") if narrow else profile.get("title")) or _map(cat.get("recording")).get("path") or "ftelab"
+        profile = mapping(cat.get("profile"))
+        name = (profile.get("name") if narrow else profile.get("title")) or mapping(cat.get("recording")).get("path") or "ftelab"
         t = Text(no_wrap=True, overflow="ellipsis")
         t.append(f"{name}", "bold")
         t.append("  ")
@@ -37,24 +37,24 @@ class StatusBar(Widget):
         if f and self.link_ok:
             state = str(f.get("state", "?")).upper()
             style = {"RUNNING": "bold black on green", "FROZEN": "bold black on yellow", "STOPPED": "bold white on red"}.get(state, "bold")
-            t.append(f"  t {_num(f.get('t_s')):.1f} s  " if narrow else f"  t {_num(f.get('t_s')):9.2f} s  ")
+            t.append(f"  t {number(f.get('t_s')):.1f} s  " if narrow else f"  t {number(f.get('t_s')):9.2f} s  ")
             t.append(f" {state} ", style)
             scale = f.get("time_scale", 1.0)
             if isinstance(scale, (int, float)):
                 t.append(f"  x{scale:g}", "bold yellow" if scale != 1.0 else "")
             else:
                 t.append("  x max", "bold yellow")
-            if _map(f.get("recording")).get("active"):
+            if mapping(f.get("recording")).get("active"):
                 t.append("  ")
                 t.append(" REC ", "bold white on red")
-            p = _map(f.get("pacing"))
-            overruns = _num(p.get("overruns"))
-            jitter = _num(p.get("jitter_p99_ms"))
+            p = mapping(f.get("pacing"))
+            overruns = number(p.get("overruns"))
+            jitter = number(p.get("jitter_p99_ms"))
             pacing = f"  {overruns:.0f} ovr {jitter:.1f} ms" if narrow else f"  pacing {overruns:.0f} ovr, jitter {jitter:.1f} ms p99"
             t.append(pacing, "bold red" if overruns else "green")
             if not narrow:
                 t.append(f"  {f.get('source', '')}", "dim")
-            xp = _map(f.get("link"))
+            xp = mapping(f.get("link"))
             if xp:
                 t.append(xplane_text(xp, narrow), "bold red" if xp.get("state") != "up" else "green")
             if st.role == "observer":
@@ -86,16 +86,8 @@ def xplane_text(xp: dict[str, Any], narrow: bool) -> str:
     """The X-Plane link in the header: version, state, reply rate, packet loss, last packet age."""
     ver = xp.get("version")
     state = str(xp.get("state", "?"))
-    rate, loss, age = _num(xp.get("rate_hz")), _num(xp.get("loss_pct")), _num(xp.get("last_packet_age_s"))
+    rate, loss, age = number(xp.get("rate_hz")), number(xp.get("loss_pct")), number(xp.get("last_packet_age_s"))
     if narrow:
         return f"  XP{ver or '?'} {state} {rate:.0f}Hz"
     last = f"last {age * 1000:.0f} ms" if age == age else "no packet yet"
     return f"  X-Plane {ver or '?'} {state} {rate:.0f} Hz, loss {loss:.1f} %, {last}"
-
-
-def _map(v: Any) -> dict[str, Any]:
-    return v if isinstance(v, dict) else {}
-
-
-def _num(v: Any) -> float:
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan

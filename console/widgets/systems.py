@@ -8,7 +8,8 @@ from typing import Any, Mapping
 
 from console.braille import Canvas
 from console.units import DEG, Q
-from console.widgets.drawing import NA, TITLE, items, level_bar, num, position_bar, section, show
+from console.values import finite, items, section
+from console.widgets.drawing import NA, TITLE, level_bar, position_bar, show
 
 
 def engine_count(values: Mapping[str, Any], catalogue: Mapping[str, Any]) -> int:
@@ -31,7 +32,7 @@ left, so their + end is on the left."""
 def surface_range(catalogue: Mapping[str, Any], name: str, v: float | None) -> tuple[float, float]:
     """(min, max) rad of a surface from the catalogue; +-25 deg (or the value) when unknown."""
     s = section(catalogue, "surfaces", name)
-    lo, hi = num(s, "min_rad"), num(s, "max_rad")
+    lo, hi = finite(s.get("min_rad")), finite(s.get("max_rad"))
     if lo is None or hi is None:
         m = max(abs(v or 0.0) * 1.2, math.radians(25.0))
         return -m, m
@@ -41,7 +42,7 @@ def surface_range(catalogue: Mapping[str, Any], name: str, v: float | None) -> t
 def _surface_lines(values: Mapping[str, Any], catalogue: Mapping[str, Any], suffix: str, n: int) -> list[tuple[str, str | None]]:
     out: list[tuple[str, str | None]] = []
     for name, lab, ends, flip in _SURFACE_BARS:
-        v = num(values, f"{name}{suffix}")
+        v = finite(values.get(f"{name}{suffix}"))
         lo, hi = surface_range(catalogue, name, v)
         vs = f"{v * DEG:+5.1f}" if v is not None else f"{NA:>5}"
         out.append((f"{lab}{vs} {ends[0]:>2}{position_bar(v, lo, hi, n, flip=flip)}{ends[1]:<2}", None))
@@ -56,13 +57,13 @@ def systems_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], widt
     lines: list[tuple[str, str | None]] = [(f"{'ENGINES':<{eng_n + 3}}thr%   kN", TITLE)]
     names = [str(e.get("name", "")) if isinstance(e, dict) else str(e) for e in items(catalogue, "engines")]
     for i in range(1, engine_count(values, catalogue) + 1):
-        thr, fn = num(values, f"throttle_{i}"), num(values, f"thrust_{i}_n")
+        thr, fn = finite(values.get(f"throttle_{i}")), finite(values.get(f"thrust_{i}_n"))
         ts = f"{thr * 100:3.0f}" if thr is not None else NA[:3]
         fs = (f"{fn / 1000:5.2f}" if abs(fn) < 9999.5 else f"{fn / 1000:5.1f}") if fn is not None else f"{NA:>5}"
         if width >= 30 and i <= len(names):
             lines.append((f"{i} {names[i - 1]}", "dim"))
         lines.append((f"{i} ▕{level_bar(thr, eng_n)}▏{ts}%{fs}", None))
-    flap = num(values, "flap_rad")
+    flap = finite(values.get("flap_rad"))
     lo, hi = surface_range(catalogue, "flap", flap)
     fl = f"{flap * DEG:5.1f}" if flap is not None else f"{NA:>5}"
     frac = None if flap is None or hi <= lo else (flap - lo) / (hi - lo)

@@ -9,7 +9,8 @@ from typing import Any, Mapping
 
 from console.braille import Canvas
 from console.units import FPM, FT, KT
-from console.widgets.drawing import BUG, LADDER, NA, TITLE, num, section, show
+from console.values import finite, section
+from console.widgets.drawing import BUG, LADDER, NA, TITLE, show
 
 TREND_S = 6.0
 """Altitude trend vector: where the altitude will be in 6 s at the present vertical speed (as on glass PFDs)."""
@@ -97,8 +98,8 @@ def tape_canvas(
 
 def asi_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """The airspeed tape (CAS kt) with the never-exceed band in red when the profile gives Vne."""
-    cas = num(values, "cas_mps")
-    vne = num(section(catalogue, "limits"), "vne_mps")
+    cas = finite(values.get("cas_mps"))
+    vne = finite(section(catalogue, "limits").get("vne_mps"))
     foot: list[tuple[str, str | None]] = []
     if height >= 20:
         foot += [(f"TAS {show(values, 'tas_mps')}", None), (f"GS  {show(values, 'gs_mps')}", None), (f"M  {show(values, 'mach')}", None)]
@@ -111,7 +112,7 @@ def asi_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: i
 
 def alt_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
     """The altimeter tape (ft MSL) with the 6 s trend vector from the vertical speed."""
-    alt, vs = num(values, "alt_msl_m"), num(values, "vs_mps")
+    alt, vs = finite(values.get("alt_msl_m")), finite(values.get("vs_mps"))
     trend = None if alt is None or vs is None else (alt + vs * TREND_S) * FT
     foot: list[tuple[str, str | None]] = []
     if height >= 20:
@@ -134,7 +135,7 @@ def vsi_scale_fpm(vs_fpm: float | None) -> float:
 def vsi_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
     """Vertical speed (fpm, + up) as a bar from the zero mark on a linear, auto-ranging scale."""
     c = Canvas(width, height)
-    vs = num(values, "vs_mps")
+    vs = finite(values.get("vs_mps"))
     fpm = None if vs is None else vs * FPM
     fs = vsi_scale_fpm(fpm)
     c.text(0, 0, "VS fpm", TITLE)

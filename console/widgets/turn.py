@@ -9,7 +9,8 @@ from functools import lru_cache
 from typing import Any, Mapping
 
 from console.braille import Canvas, Sprite, rotate
-from console.widgets.drawing import LADDER, NA, SYMBOL, TITLE, num, show, text_centered, text_right
+from console.values import finite
+from console.widgets.drawing import LADDER, NA, SYMBOL, TITLE, show, text_centered, text_right
 
 STANDARD_RATE_DPS = 3.0
 """Standard-rate turn, 3 deg/s (360 deg in 2 min): FAA Instrument Flying Handbook (FAA-H-8083-15B), ch. 5."""
@@ -23,7 +24,7 @@ BALL_FULL_DEG = 15.0
 def turn_rate_dps(values: Mapping[str, Any]) -> float | None:
     """Euler heading rate psi-dot = (q sin phi + r cos phi) / cos theta, deg/s (Etkin, Dynamics of
     Atmospheric Flight, 3-2-1 Euler kinematics); None if a term is missing or theta is +-90 deg."""
-    q, r, phi, theta = (num(values, n) for n in ("q_radps", "r_radps", "phi_rad", "theta_rad"))
+    q, r, phi, theta = (finite(values.get(n)) for n in ("q_radps", "r_radps", "phi_rad", "theta_rad"))
     if q is None or r is None or phi is None or theta is None or abs(math.cos(theta)) < 1e-6:
         return None
     return math.degrees((q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta))
@@ -36,10 +37,10 @@ def ball_offset(values: Mapping[str, Any]) -> float | None:
     which is minus the specific force the aircraft feels: a side force to the right (ny > 0, as
     when skidding in a right turn with the nose yawed right of the velocity, beta < 0) sends the
     ball left, to the outside of the turn; the pilot "steps on the ball".  Angle = atan(-ny / nz)."""
-    ny = num(values, "ny_g")
+    ny = finite(values.get("ny_g"))
     if ny is None:
         return None
-    nz = num(values, "nz_g")
+    nz = finite(values.get("nz_g"))
     ang = math.degrees(math.atan2(-ny, nz if nz is not None else 1.0))
     return max(-1.0, min(1.0, ang / BALL_FULL_DEG))
 

@@ -15,8 +15,9 @@ from rich.text import Text
 
 from console.braille import Canvas, Mosaic, rotate, to_screen
 from console.units import KT
+from console.values import finite, items, section
 from console.widgets.canvas_widget import CanvasWidget
-from console.widgets.drawing import NA, TITLE, items, num, section, show, wrap360
+from console.widgets.drawing import NA, TITLE, show, wrap360
 
 Pts = tuple[tuple[float, float], ...]
 BODY = "bold white"
@@ -47,7 +48,7 @@ def silhouette(catalogue: Mapping[str, Any]) -> Silhouette:
     """A generic fighter or light-aircraft shape; the span follows the profile's aspect ratio class
     (span/length about 0.6 for a fighter, 1.25 for a light twin or single) and twins get nacelles."""
     geo = section(catalogue, "geometry")
-    span, area = num(geo, "span_m"), num(geo, "wing_area_m2")
+    span, area = finite(geo.get("span_m")), finite(geo.get("wing_area_m2"))
     fighter = span is not None and area is not None and area > 0 and span * span / area < FIGHTER_MAX_ASPECT
     b = 0.31 if fighter else 0.62  # half span / length: F-16 9.1 m / 15.0 m, C310 11.3 m / 8.9 m
     if fighter:
@@ -120,8 +121,9 @@ def silhouette(catalogue: Mapping[str, Any]) -> Silhouette:
     nacelles: list[Pts] = []
     for eng in items(catalogue, "engines"):
         pos = (eng.get("position_m") if isinstance(eng, dict) else None) or []
-        if span and len(pos) >= 2 and num({"y": pos[1]}, "y") is not None and abs(pos[1]) > 0.05 * span:
-            y = max(-b, min(b, float(pos[1]) / span * 2.0 * b))
+        y_m = finite(pos[1]) if len(pos) >= 2 else None
+        if span and y_m is not None and abs(y_m) > 0.05 * span:
+            y = max(-b, min(b, y_m / span * 2.0 * b))
             nacelles.append(tuple((y + 0.035 * math.cos(k * math.pi / 4), -0.01 + 0.035 * math.sin(k * math.pi / 4)) for k in range(8)))
             top += (((y - 0.03, 0.32), (y + 0.03, 0.32), (y + 0.03, 0.0), (y - 0.03, 0.0)),)
     fus_r = 0.05 if fighter else 0.07
@@ -158,7 +160,7 @@ def side_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: in
     """Seen from the right wing, nose to the right: theta + nose up (counter-clockwise on screen),
     the velocity vector at gamma (+ climbing) and alpha marked from the body axis down to it."""
     c, cx, cy, r = _frame(width, height, "PITCH (right wing)")
-    theta, gamma, alpha = num(values, "theta_rad"), num(values, "gamma_rad"), num(values, "alpha_rad")
+    theta, gamma, alpha = finite(values.get("theta_rad")), finite(values.get("gamma_rad")), finite(values.get("alpha_rad"))
     c.line(0, cy, c.dots_x, cy, REF)  # horizon
     if gamma is not None:  # vectors first: the silhouette is painted over them
         _arrow(c, cx, cy, gamma, r, GROUND_VEC)
@@ -182,7 +184,7 @@ def rear_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: in
     """Seen from behind (right wing on the right): phi + right wing down, a clockwise turn on the
     screen; the yellow arc shows the roll rate p (+ right wing down), 1.5 deg of arc per deg/s."""
     c, cx, cy, r = _frame(width, height, "ROLL (from behind)")
-    phi, p = num(values, "phi_rad"), num(values, "p_radps")
+    phi, p = finite(values.get("phi_rad")), finite(values.get("p_radps"))
     c.line(0, cy, c.dots_x, cy, REF)
     sil = silhouette(catalogue)
     scale = 0.95 * r / max(0.31, max(abs(x) for part in sil.rear for x, _ in part))
@@ -213,8 +215,8 @@ def top_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int
     (track, length ~ GS), the cyan air-relative velocity at psi + beta (beta + = velocity to the
     right of the nose, length ~ TAS), and a green arrow where the wind goes (wind_n/e)."""
     c, cx, cy, r = _frame(width, height, "HEADING (above, N up)")
-    psi, trk, beta = num(values, "psi_rad"), num(values, "track_rad"), num(values, "beta_rad")
-    tas, gs = num(values, "tas_mps"), num(values, "gs_mps")
+    psi, trk, beta = finite(values.get("psi_rad")), finite(values.get("track_rad")), finite(values.get("beta_rad"))
+    tas, gs = finite(values.get("tas_mps")), finite(values.get("gs_mps"))
     c.text(int(cx // 2), 1, "N", "bold")
     c.line(cx, 4 * 2, cx, cy - r, REF)
     vmax = max(abs(tas or 0.0), abs(gs or 0.0), 1e-6)
@@ -228,7 +230,7 @@ def top_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int
         _arrow(c, cx, cy, bearing(psi + beta), r * (tas / vmax if tas is not None else 1.0), AIR)
     if psi is not None:
         _shape(c, silhouette(catalogue).top, -psi, cx, cy, 0.9 * r, BODY)
-    wn, we = num(values, "wind_n_mps"), num(values, "wind_e_mps")
+    wn, we = finite(values.get("wind_n_mps")), finite(values.get("wind_e_mps"))
     wind = "wind ----"
     if wn is not None and we is not None:
         speed = math.hypot(wn, we)
