@@ -10,6 +10,7 @@ choices comes from the daemon's weather catalogue.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, Awaitable, Callable
 
 from rich.text import Text
@@ -28,6 +29,18 @@ from console.values import finite
 from ftelab.client import ClientError, CommandError
 
 PREVIEW_DELAY_S = 0.3
+INPUTS = {
+    "surface-from": "surface_from", "surface-speed": "surface_speed", "turb-w20": "w20", "turb-seed": "seed",
+    "isa": "isa", "qnh": "qnh", "vis": "visibility",
+}  # fmt: skip
+"""The form's text fields: widget id -> field of :class:`~console.panels.weather_form.FormValues`."""
+SELECTS = {
+    "turb-intensity": "intensity", "turb-spec": "spec", "turb-poe": "poe", "vis-unit": "vis_unit",
+    "precip": "precipitation", "precip-type": "precipitation_type", "thunder": "thunderstorm",
+}  # fmt: skip
+"""The form's drop-downs, likewise."""
+SPEC_TITLES = {"8785c": "MIL-F-8785C", "1797": "MIL-HDBK-1797"}
+"""The documents whose turbulence scale lengths the ``spec`` choices name."""
 Send = Callable[..., Awaitable[dict[str, Any]]]
 
 
@@ -115,13 +128,8 @@ class EnvironmentPanel(Vertical):
                         _select([(f"{float(p):g}", f"{float(p):g}") for p in poes], "0.001", id="turb-poe"),
                         kind="explicit",
                     )
-                    yield self._row(
-                        "spec (scale lengths)",
-                        _select(
-                            _options(r.choices("turbulence.spec", wf.SPECS), {"8785c": "MIL-F-8785C", "1797": "MIL-HDBK-1797"}),
-                            "8785c",
-                            id="turb-spec",
-                        ),
+                    yield self._drop_down(
+                        "spec (scale lengths)", "turb-spec", "turbulence.spec", defaults=wf.SPECS, value="8785c", labels=SPEC_TITLES
                     )
                     yield self._row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
                     yield Label("Atmosphere", classes="section")
@@ -132,21 +140,9 @@ class EnvironmentPanel(Vertical):
                         Input("40", compact=True, id="vis"),
                         _select(_options(tuple(wf.VIS_UNITS)), "km", id="vis-unit", classes="small"),
                     )
-                    yield self._row(
-                        "precipitation",
-                        _select(
-                            _options(r.choices("precipitation", wf.PRECIPITATIONS)),
-                            "none",
-                            id="precip",
-                        ),
-                    )
-                    yield self._row(
-                        "precipitation type",
-                        _select(
-                            _options(r.choices("precipitation_type", wf.PRECIPITATION_TYPES)),
-                            "rain",
-                            id="precip-type",
-                        ),
+                    yield self._drop_down("precipitation", "precip", "precipitation", defaults=wf.PRECIPITATIONS, value="none")
+                    yield self._drop_down(
+                        "precipitation type", "precip-type", "precipitation_type", defaults=wf.PRECIPITATION_TYPES, value="rain"
                     )
                     levels = [(f"{i} {name}", str(i)) for i, name in enumerate(wf.THUNDERSTORMS)]
                     yield self._row("thunderstorm", _select(levels, "0", id="thunder"))
@@ -172,6 +168,12 @@ class EnvironmentPanel(Vertical):
     @staticmethod
     def _row(title: str, *fields: Widget, kind: str = "") -> Horizontal:
         return Horizontal(Label(title), *fields, classes=f"frow {'k-' + kind if kind else ''}")
+
+    def _drop_down(
+        self, title: str, ident: str, name: str, *, defaults: tuple[Any, ...], value: str, labels: dict[str, str] | None = None
+    ) -> Horizontal:
+        """A row with a drop-down of the weather catalogue's choices for ``name`` (``defaults`` where it names none)."""
+        return self._row(title, _select(_options(self.ranges.choices(name, defaults), labels), value, id=ident))
 
     def _layer_row(self, row: wf.Row) -> Horizontal:
         return Horizontal(
@@ -211,7 +213,6 @@ class EnvironmentPanel(Vertical):
         return str(w.value) if isinstance(w, (Input, Select)) else ""
 
     def read_form(self) -> wf.FormValues:
-        v = self._val
         layers = [
             (r.query_one(".alt", Input).value, r.query_one(".from", Input).value, r.query_one(".speed", Input).value)
             for r in self.query(".layer-row").results(Horizontal)
@@ -220,24 +221,8 @@ class EnvironmentPanel(Vertical):
             (r.query_one(".base", Input).value, r.query_one(".tops", Input).value, str(r.query_one(".cover", Select).value))
             for r in self.query(".cloud-row").results(Horizontal)
         ]
-        return wf.FormValues(
-            surface_from=v("surface-from"),
-            surface_speed=v("surface-speed"),
-            layers=layers,
-            intensity=v("turb-intensity"),
-            spec=v("turb-spec"),
-            seed=v("turb-seed"),
-            w20=v("turb-w20"),
-            poe=v("turb-poe"),
-            isa=v("isa"),
-            qnh=v("qnh"),
-            visibility=v("vis"),
-            vis_unit=v("vis-unit"),
-            precipitation=v("precip"),
-            precipitation_type=v("precip-type"),
-            thunderstorm=v("thunder"),
-            clouds=clouds,
-        )
+        texts = {field: self._val(ident) for ident, field in (*INPUTS.items(), *SELECTS.items())}
+        return wf.FormValues(layers=layers, clouds=clouds, **texts)
 
     async def fill(self, weather: dict[str, Any]) -> None:
         """Put the daemon's weather in the form; the staged edits are dropped."""
@@ -250,18 +235,11 @@ class EnvironmentPanel(Vertical):
         fv = wf.form_from_weather(weather, vis_unit)
         self._filling = True
         try:
-            for ident, value in (
-                ("surface-from", fv.surface_from), ("surface-speed", fv.surface_speed), ("turb-w20", fv.w20), ("turb-seed", fv.seed),
-                ("isa", fv.isa), ("qnh", fv.qnh), ("vis", fv.visibility),
-            ):  # fmt: skip
-                self.query_one(f"#{ident}", Input).value = value
-            for ident, value in (
-                ("turb-intensity", fv.intensity), ("turb-spec", fv.spec), ("precip", fv.precipitation),
-                ("precip-type", fv.precipitation_type), ("thunder", fv.thunderstorm),
-            ):  # fmt: skip
-                self._set_select(ident, value)
-            if fv.poe:
-                self._set_select("turb-poe", fv.poe)
+            texts = dataclasses.asdict(fv)
+            for ident, field in INPUTS.items():
+                self.query_one(f"#{ident}", Input).value = texts[field]
+            for ident, field in SELECTS.items():
+                self._set_select(ident, texts[field])
             layers, clouds = self.query_one("#layers", Vertical), self.query_one("#clouds", Vertical)
             await layers.remove_children()
             await clouds.remove_children()
@@ -277,6 +255,7 @@ class EnvironmentPanel(Vertical):
         self._show_state()
 
     def _set_select(self, ident: str, value: str) -> None:
+        """Choose ``value`` if the drop-down offers it (a blank probability of exceedance keeps the shown one)."""
         sel = self.query_one(f"#{ident}", Select)
         if any(v == value for _, v in sel._options):  # noqa: SLF001 - Select offers no public lookup
             sel.value = value

@@ -141,44 +141,40 @@ class LoadingPanel(Horizontal):
         self.run_worker(self._preview, group="loading-preview", exclusive=True, exit_on_error=False)
 
     async def _preview(self) -> None:
-        try:
-            args = self.arguments()
-        except ValueError as exc:
-            self._problem(str(exc))
-            return
-        try:
-            result = await self.send("loading", preview=True, **args)
-        except (CommandError, ClientError) as exc:
-            self._problem(str(exc))
-            return
-        self._show(result, applied=False)
+        result = await self._send(preview=True)
+        if result is not None:
+            self._show(result, applied=False)
 
     def action_apply(self) -> None:
         self.run_worker(self._apply, group="loading-apply", exclusive=True, exit_on_error=False)
 
     async def _apply(self, confirm: bool = False) -> None:
-        try:
-            args = self.arguments()
-        except ValueError as exc:
-            self._problem(str(exc))
-            return
-        try:
-            result = await self.send("loading", confirm=confirm, **args)
-        except CommandError as exc:
-            if exc.code == "out_of_limits" and not confirm:
-                text = f"{exc.message}\n\nApply this loading although it is outside the profile's limits?"
-                self.app.push_screen(ConfirmDialog("Loading outside the limits", text, yes="Apply anyway", danger=True), self._confirmed)
-            else:
-                self._problem(str(exc))
-            return
-        except ClientError as exc:
-            self._problem(str(exc))
+        result = await self._send(confirm=confirm)
+        if result is None:
             return
         self._show(result, applied=True)
         self.app.notify(
             f"Loading set: {result['mass_kg']:.1f} kg, CG {result['cg_x_mac'] * 100:.2f} % MAC",
             severity="warning" if result.get("violations") else "information",
         )
+
+    async def _send(self, *, preview: bool = False, confirm: bool = False) -> dict[str, Any] | None:
+        """The form as a ``loading`` command (a preview, or an apply with or without the FTE's
+        confirmation): the daemon's reply, or None once the problem is shown (a bad field, a
+        refusal, no link).  An apply refused as out of the limits asks for the confirmation."""
+        flags = {"preview": True} if preview else {"confirm": confirm}
+        try:
+            args = self.arguments()
+            return await self.send("loading", **flags, **args)
+        except CommandError as exc:
+            if exc.code == "out_of_limits" and not (preview or confirm):
+                text = f"{exc.message}\n\nApply this loading although it is outside the profile's limits?"
+                self.app.push_screen(ConfirmDialog("Loading outside the limits", text, yes="Apply anyway", danger=True), self._confirmed)
+            else:
+                self._problem(str(exc))
+        except (ValueError, ClientError) as exc:
+            self._problem(str(exc))
+        return None
 
     def _confirmed(self, yes: bool | None) -> None:
         if yes:
