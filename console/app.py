@@ -8,6 +8,7 @@ state of its own.  It imports the signals, the codec and the client library only
 
 from __future__ import annotations
 
+import functools
 import inspect
 import logging
 import math
@@ -17,12 +18,13 @@ from typing import Any, Callable, Iterable
 
 from textual.app import App, ComposeResult, SystemCommand
 from textual.screen import Screen
+from textual.widget import Widget
 from textual.widgets import Footer, TabbedContent, TabPane, Tabs
 from textual.worker import Worker, WorkerState
 
 from console.dialogs import ChannelsDialog, ChoiceDialog, ConfirmDialog, HelpDialog, ManoeuvreDialog, NameDialog
 from console.keys import KEY_BY_ACTION, KEYS, TABS, TIME_SCALES, bindings, screen_titles
-from console.link import SimLink
+from console.link import Link, SimLink
 from console.messages import DaemonMessage, FrameArrived, LinkDown, LinkUp
 from console.panels.environment import EnvironmentPanel
 from console.panels.events import EventLog
@@ -30,11 +32,13 @@ from console.panels.failures import FailuresPanel
 from console.panels.loading import LoadingPanel
 from console.panels.observer import ObserverPanel
 from console.store import Store
+from console.values import mapping
 from console.widgets.envelope import CgEnvelope
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
 from console.widgets.strip import GROUPS, window_label
 from console.widgets.views import AircraftViews
+from console.workers import start
 from ftelab.client import ClientError, CommandError
 
 log = logging.getLogger(__name__)
@@ -52,53 +56,56 @@ class ConsoleApp(App[None]):
     BINDINGS = bindings()
     HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (120, "-wide")]
 
-    def __init__(self, socket_path: Path | None = None, *, observer: bool = False, link: Any = None) -> None:
-        """``link``: something with SimLink's ``run``, ``command`` and ``connected`` (tests pass a
-        recorded stream); default: the daemon on ``socket_path``."""
+    def __init__(self, socket_path: Path | None = None, *, observer: bool = False, link: Link | None = None) -> None:
+        """``link``: the daemon on ``socket_path`` by default (tests pass a recorded stream)."""
         super().__init__()
         self.store = Store()
         self.requested_role = "observer" if observer else "instructor"
-        self.link = link or SimLink(socket_path, role=self.requested_role, post=self.post_message)
+        self.link: Link = link or SimLink(socket_path, role=self.requested_role, post=self.post_message)
         self._link_was_up = False
         self._catalogue_key: tuple[Any, ...] | None = None
         self._reported: set[str] = set()
         self.clock = time.time
         """Wall clock for the console's own events (link changes)."""
-        self.panels: dict[str, Any] = {}
-        """The screens' panels by tab id (queries would look in a dialog while one is open)."""
+        self.panels: dict[str, Widget] = {}
+        """The screens' panels by tab id (queries would look in a dialog while one is open); each
+        is also an attribute of its own type (``observer_panel``, ...)."""
 
     # --- layout ---------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
         self.status_bar = StatusBar(self.store, id="status")
         yield self.status_bar
+        self.observer_panel = ObserverPanel(self.store, id="observer-panel")
+        self.instruments_panel = InstrumentPanel(self.store, id="instruments-panel")
+        self.views_panel = AircraftViews(self.store, id="views-panel")
+        self.loading_panel = LoadingPanel(self.store, self, id="loading-panel")
+        self.failures_panel = FailuresPanel(self.store, self, id="failures-panel")
+        self.environment_panel = EnvironmentPanel(self.store, self, id="environment-panel")
+        self.events_panel = EventLog(id="events-panel")
+        self.panels = {
+            "observer": self.observer_panel, "instruments": self.instruments_panel, "views": self.views_panel,
+            "loading": self.loading_panel, "failures": self.failures_panel, "environment": self.environment_panel,
+            "events": self.events_panel,
+        }  # fmt: skip
         self.tabs = TabbedContent(initial="observer", id="tabs")
         with self.tabs:
             for i, (tid, title) in enumerate(TABS):
                 with TabPane(f"{i + 1} {title}", id=tid):
-                    yield self._panel(tid)
+                    yield self.panels[tid]
         yield Footer()
 
-    def _panel(self, tid: str) -> Any:
-        panels = {
-            "observer": lambda: ObserverPanel(self.store, id="observer-panel"),
-            "instruments": lambda: InstrumentPanel(self.store, id="instruments-panel"),
-            "views": lambda: AircraftViews(self.store, id="views-panel"),
-            "loading": lambda: LoadingPanel(self.store, self.send, id="loading-panel"),
-            "failures": lambda: FailuresPanel(self.store, self.send, id="failures-panel"),
-            "environment": lambda: EnvironmentPanel(self.store, self.send, id="environment-panel"),
-            "events": lambda: EventLog(id="events-panel"),
-        }
-        self.panels[tid] = panels[tid]()
-        return self.panels[tid]
-
     def on_mount(self) -> None:
-        self.run_worker(self.link.run, group="link", exclusive=True, exit_on_error=False)
+        start(self, self.link.run, group="link")
         self.set_interval(1.0 / NUMBERS_HZ, self._tick_numbers)
         self.set_interval(1.0 / PLOTS_HZ, self._tick_plots)
 
     @property
     def active_tab(self) -> str:
         return self.tabs.active
+
+    @property
+    def live(self) -> bool:
+        return self.link.connected
 
     def _tick_numbers(self) -> None:
         try:
@@ -109,9 +116,9 @@ class ConsoleApp(App[None]):
     def _tick_plots(self) -> None:
         try:
             if self.active_tab == "observer":
-                self.panels["observer"].redraw_charts()
+                self.observer_panel.redraw_charts()
             elif self.active_tab == "failures":
-                self.panels["failures"].update_view()  # the countdowns
+                self.failures_panel.update_view()  # the countdowns
         except Exception:  # noqa: BLE001 - as above
             self._report_once("plots")
 
@@ -131,21 +138,23 @@ class ConsoleApp(App[None]):
         self.status_bar.refresh()
         tab = self.active_tab
         if tab == "observer":
-            self.panels["observer"].update_numbers()
-        elif tab in ("instruments", "views"):
-            self.panels[tab].update_view()
+            self.observer_panel.update_numbers()
+        elif tab == "instruments":
+            self.instruments_panel.update_view()
+        elif tab == "views":
+            self.views_panel.update_view()
         elif tab == "loading":
-            for env in self.panels["loading"].query(CgEnvelope):
+            for env in self.loading_panel.query(CgEnvelope):
                 env.update_view()
 
     def on_tabbed_content_tab_activated(self, event: TabbedContent.TabActivated) -> None:
         self.refresh_bindings()  # the footer shows the keys of the screen shown
         self._tick_numbers()
         self._tick_plots()
-        if self.active_tab == "failures" and self.link.connected:
-            self.panels["failures"].poll()
-        elif self.active_tab == "environment" and self.link.connected and self.panels["environment"].daemon_weather is None:
-            self.panels["environment"].refresh_from_daemon()
+        if self.active_tab == "failures" and self.live:
+            self.failures_panel.poll()
+        elif self.active_tab == "environment" and self.live and self.environment_panel.daemon_weather is None:
+            self.environment_panel.refresh_from_daemon()
 
     # --- link -----------------------------------------------------------------------------
     def on_frame_arrived(self, message: FrameArrived) -> None:
@@ -167,11 +176,11 @@ class ConsoleApp(App[None]):
         key = (catalogue.get("source"), str(catalogue.get("profile")), len(catalogue.get("stations", [])), len(catalogue.get("tanks", [])))
         if key != self._catalogue_key:  # another daemon or aircraft: rebuild the catalogue-driven forms
             self._catalogue_key = key
-            await self.panels["loading"].recompose()
-            self.panels["failures"].reload()
-            await self.panels["environment"].reload()
+            await self.loading_panel.recompose()
+            self.failures_panel.reload()
+            await self.environment_panel.reload()
         self.refresh_bindings()
-        self.run_worker(self._after_connect, group="connect", exclusive=True, exit_on_error=False)
+        start(self, self._after_connect, group="connect")
 
     async def _after_connect(self) -> None:
         """The events since the last one seen, the current loading, failures and weather for the
@@ -187,14 +196,14 @@ class ConsoleApp(App[None]):
         except (CommandError, ClientError) as exc:
             log.info("after connect: status: %s", exc)
         else:
-            self.panels["loading"].fill(status.get("loading") if isinstance(status.get("loading"), dict) else None)
+            self.loading_panel.fill(mapping(status.get("loading")) or None)
             for alarm in status.get("alarms") or []:
                 if isinstance(alarm, dict):
                     self.store.add_alarm({**alarm, "active": True})
         if self.store.catalogue.get("failures"):
-            self.panels["failures"].poll()
+            self.failures_panel.poll()
         if self.store.catalogue.get("weather"):
-            self.panels["environment"].refresh_from_daemon()
+            self.environment_panel.refresh_from_daemon()
 
     def _merge_backlog(self, events: list[Any]) -> None:
         """Add the daemon's recent events the console has not seen (it was not connected, or they
@@ -205,10 +214,7 @@ class ConsoleApp(App[None]):
             return
         for e in new:
             self.store.add_event(e)
-        ordered = sorted(self.store.events, key=lambda e: e["wall_s"] if isinstance(e.get("wall_s"), (int, float)) else 0.0)
-        self.store.events.clear()
-        self.store.events.extend(ordered)
-        self.panels["events"].rewrite(ordered)
+        self.events_panel.rewrite(list(self.store.events))
 
     def on_link_down(self, message: LinkDown) -> None:
         status = self.status_bar
@@ -241,13 +247,15 @@ class ConsoleApp(App[None]):
             self._log_local("link", f"the daemon said goodbye: {msg.get('reason', '')}")
 
     def _add_event(self, event: dict[str, Any]) -> None:
-        self.store.add_event(event)
-        self.panels["events"].add(event)
+        if self.store.add_event(event):
+            self.events_panel.add(event)
+        else:  # older than the newest shown (an alarm sent again on connect): the log stays in time order
+            self.events_panel.rewrite(list(self.store.events))
         kind = event.get("kind")
         if kind == "failure":
-            self.panels["failures"].poll()
+            self.failures_panel.poll()
         elif kind in WEATHER_EVENTS:
-            self.panels["environment"].on_weather_changed()
+            self.environment_panel.on_weather_changed()
 
     def _log_local(self, kind: str, text: str) -> None:
         latest = self.store.latest or {}
@@ -316,7 +324,7 @@ class ConsoleApp(App[None]):
             return True
         if key.screens and self.active_tab not in key.screens:
             return False  # another screen's key: not shown, does nothing
-        if key.instructor and (self.store.role != "instructor" or not self.link.connected):
+        if key.instructor and (self.store.role != "instructor" or not self.live):
             return None  # shown greyed out
         if key.command is not None and not self.store.command_available(key.command):
             return None  # the daemon's source cannot do it (X-Plane: no freeze, reset, snapshots)
@@ -354,7 +362,7 @@ class ConsoleApp(App[None]):
         self.push_screen(NameDialog("Save a snapshot as", f"t{t:.0f}s"), save)
 
     def action_snapshot_recall(self) -> None:
-        self.run_worker(self._recall, group="recall", exclusive=True, exit_on_error=False)
+        start(self, self._recall, group="recall")
 
     async def _recall(self) -> None:
         try:
@@ -419,11 +427,11 @@ class ConsoleApp(App[None]):
         self.command("time_scale", scale=scale, done=f"Time scale x{scale:g}")
 
     def action_cycle_window(self) -> None:
-        w = self.panels["observer"].cycle_window()
+        w = self.observer_panel.cycle_window()
         self.notify(f"Strip charts: last {window_label(w)}", timeout=2)
 
     def action_choose_channels(self) -> None:
-        panel = self.panels["observer"]
+        panel = self.observer_panel
 
         async def chosen(keys: list[str] | None) -> None:
             if keys:
@@ -441,14 +449,14 @@ class ConsoleApp(App[None]):
     def action_help(self) -> None:
         self.push_screen(HelpDialog())
 
-    def get_system_commands(self, screen: Screen) -> Iterable[SystemCommand]:
+    def get_system_commands(self, screen: Screen[object]) -> Iterable[SystemCommand]:
         yield from super().get_system_commands(screen)
         for k in KEYS:
             name, params = next((a, p) for (a, p), key in KEY_BY_ACTION.items() if key is k)
             if not self.check_action(name, params):
                 continue  # greyed (instructor only) or another screen's
             text = f"{screen_titles(k)}: {k.help}" if k.screens else k.help
-            yield SystemCommand(f"{k.label} [{k.display or k.key}]", text, lambda a=k.action: self.run_action(a))  # type: ignore[misc]
+            yield SystemCommand(f"{k.label} [{k.display or k.key}]", text, functools.partial(self.run_action, k.action))
 
 
 def _event_key(e: dict[str, Any]) -> tuple[Any, ...]:

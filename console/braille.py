@@ -24,10 +24,8 @@ _BIT_LIST = tuple((bit, dx, dy) for dy, row in enumerate(_BITS) for dx, bit in e
 
 
 @lru_cache(maxsize=1024)
-def _style(fg: str | None, bg: str | None) -> Style | None:
+def _style(fg: str | None, bg: str | None) -> Style:
     """The rich style of a cell: a foreground style string over a background colour."""
-    if fg is None and bg is None:
-        return None
     style = Style.parse(fg) if fg else Style()
     if bg and style.bgcolor is None:
         style = style + Style(bgcolor=bg)
@@ -42,7 +40,47 @@ class Sprite:
     labels: tuple[tuple[int, int, str, str | None], ...]
 
 
-class Canvas:
+Row = tuple[str, list[tuple[int, int, Style]]]
+"""A picture's row: its characters and its styled runs (start, end, style)."""
+
+
+class Picture:
+    """Something drawn of ``width`` x ``height`` cells, rendered row by row (:meth:`_rows`)."""
+
+    width: int
+    height: int
+
+    def _rows(self, base_style: str | None) -> Iterator[Row]:
+        raise NotImplementedError
+
+    def render(self, base_style: str | None = None) -> Text:
+        """The picture as rich Text: ``height`` lines of ``width`` cells, one span per style run."""
+        rows: list[str] = []
+        spans: list[Span] = []
+        pos = 0
+        for chars, runs in self._rows(base_style):
+            spans.extend(Span(pos + a, pos + b, st) for a, b, st in runs)
+            rows.append(chars)
+            pos += len(chars) + 1
+        return Text("\n".join(rows), no_wrap=True, overflow="crop", spans=spans)
+
+    def segments(self, base_style: str | None = None) -> list[list[Segment]]:
+        """The picture as one list of rich Segments per row (for Textual's line API: no Text layout)."""
+        out = []
+        for chars, runs in self._rows(base_style):
+            segs, pos = [], 0
+            for a, b, st in runs:
+                if a > pos:
+                    segs.append(Segment(chars[pos:a]))
+                segs.append(Segment(chars[a:b], st))
+                pos = b
+            if pos < len(chars):
+                segs.append(Segment(chars[pos:]))
+            out.append(segs)
+        return out
+
+
+class Canvas(Picture):
     """``width`` x ``height`` characters; coordinates in dots, origin top left, y down."""
 
     def __init__(self, width: int, height: int) -> None:
@@ -201,7 +239,7 @@ class Canvas:
     # --- reading back ----------------------------------------------------------------------
     def lit_dots(self, style: str | None = None) -> list[tuple[int, int]]:
         """The lit dots (x, y) not hidden by a label, only in cells of foreground ``style`` if given."""
-        out = []
+        out: list[tuple[int, int]] = []
         for cy in range(self.height):
             for cx in range(self.width):
                 bits = self._cells[cy][cx]
@@ -210,8 +248,7 @@ class Canvas:
                 out.extend((2 * cx + dx, 4 * cy + dy) for bit, dx, dy in _BIT_LIST if bits & bit)
         return out
 
-    def _rows(self, base_style: str | None) -> Iterator[tuple[str, list[tuple[int, int, Style]]]]:
-        """Per row: its characters and its styled runs (start, end, style)."""
+    def _rows(self, base_style: str | None) -> Iterator[Row]:
         glyph = _GLYPHS.__getitem__
         blank = " " * self.width
         for r in range(self.height):
@@ -228,51 +265,25 @@ class Canvas:
                 line = "".join(chars)
             else:
                 line = "".join(map(glyph, self._cells[r]))
-            runs = []
+            runs: list[tuple[int, int, Style]] = []
             pos = 0
             bgs = self._bg[r]
             if any(bgs):
-                for (fg, bg), run in groupby(zip(fgs, bgs)):
-                    n = len(list(run))
+                for (fg, bg), cells in groupby(zip(fgs, bgs)):
+                    n = len(list(cells))
                     if fg is not None or bg is not None:
                         runs.append((pos, pos + n, _style(fg, bg)))
                     pos += n
             else:  # no backgrounds on this row: runs of the foreground alone
-                for fg, run in groupby(fgs):
-                    n = len(list(run))
+                for fg, same in groupby(fgs):
+                    n = len(list(same))
                     if fg is not None:
                         runs.append((pos, pos + n, _style(fg, None)))
                     pos += n
             yield line, runs
 
-    def render(self, base_style: str | None = None) -> Text:
-        """The canvas as rich Text: ``height`` lines of ``width`` cells, one span per style run."""
-        rows: list[str] = []
-        spans: list[Span] = []
-        pos = 0
-        for chars, runs in self._rows(base_style):
-            spans.extend(Span(pos + a, pos + b, st) for a, b, st in runs)
-            rows.append(chars)
-            pos += len(chars) + 1
-        return Text("\n".join(rows), no_wrap=True, overflow="crop", spans=spans)
 
-    def segments(self, base_style: str | None = None) -> list[list[Segment]]:
-        """The canvas as one list of rich Segments per row (for Textual's line API: no Text layout)."""
-        out = []
-        for chars, runs in self._rows(base_style):
-            segs, pos = [], 0
-            for a, b, st in runs:
-                if a > pos:
-                    segs.append(Segment(chars[pos:a]))
-                segs.append(Segment(chars[a:b], st))
-                pos = b
-            if pos < len(chars):
-                segs.append(Segment(chars[pos:]))
-            out.append(segs)
-        return out
-
-
-class Mosaic:
+class Mosaic(Picture):
     """Canvases placed side by side or stacked (not overlapping), rendered as one picture without
     copying them into a big canvas; parts are clipped to the mosaic."""
 
@@ -285,7 +296,7 @@ class Mosaic:
         if col < self.width and row < self.height and col + canvas.width > 0 and row + canvas.height > 0:
             self.parts.append((col, row, canvas))
 
-    def _rows(self, base_style: str | None) -> Iterator[tuple[str, list[tuple[int, int, Style]]]]:
+    def _rows(self, base_style: str | None) -> Iterator[Row]:
         rows: list[list[tuple[int, str, list[tuple[int, int, Style]]]]] = [[] for _ in range(self.height)]
         for col, row, canvas in self.parts:
             for r, (line, runs) in enumerate(canvas._rows(base_style)):
@@ -308,9 +319,6 @@ class Mosaic:
             if pos < self.width:
                 chunks.append(" " * (self.width - pos))
             yield "".join(chunks), out
-
-    render = Canvas.render
-    segments = Canvas.segments
 
 
 def rotate(points: Iterable[tuple[float, float]], angle: float) -> list[tuple[float, float]]:

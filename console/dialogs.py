@@ -6,22 +6,26 @@ Each returns its answer through ``dismiss`` (``None`` = cancelled); escape cance
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, TypeVar
 
 from rich.table import Table
 from textual.app import ComposeResult
-from textual.binding import Binding
+from textual.binding import Binding, BindingType
 from textual.containers import Grid, Horizontal, Vertical, VerticalScroll
 from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, OptionList, Select, SelectionList, Static
+from textual.widgets.button import ButtonVariant
 
 from console.keys import KEYS, TABS, shown
 from console.units import parse_number
 
-CANCEL = [Binding("escape", "cancel", "Cancel")]
+T = TypeVar("T")
+CANCEL: list[BindingType] = [Binding("escape", "cancel", "Cancel")]
 
 
-class _Dialog(ModalScreen[Any]):
+class _Dialog(ModalScreen[T]):
+    """A dialog that answers a ``T`` (None when cancelled)."""
+
     BINDINGS = CANCEL
     DEFAULT_CSS = """
     _Dialog { align: center middle; }
@@ -38,7 +42,7 @@ class _Dialog(ModalScreen[Any]):
         self.dismiss(None)
 
 
-class SubmitDialog(_Dialog):
+class SubmitDialog(_Dialog[dict[str, Any]]):
     """A form that returns :meth:`arguments` (the daemon command's, in SI) when its ``ok`` button,
     enter in a field or ctrl+s is pressed; a ValueError is shown in its ``#error`` Static and
     nothing is returned (nothing is sent)."""
@@ -47,6 +51,13 @@ class SubmitDialog(_Dialog):
 
     def arguments(self) -> dict[str, Any]:
         raise NotImplementedError
+
+    @staticmethod
+    def buttons(ok: str, *, variant: ButtonVariant = "primary") -> Horizontal:
+        """The ``ok`` button (its label ``ok``) and Cancel."""
+        return Horizontal(
+            Button(ok, id="ok", variant=variant, compact=True), Button("Cancel", id="cancel", compact=True), classes="buttons"
+        )
 
     def action_ok(self) -> None:
         try:
@@ -68,7 +79,7 @@ class SubmitDialog(_Dialog):
             self.dismiss(None)
 
 
-class HelpDialog(_Dialog):
+class HelpDialog(_Dialog[None]):
     """Every key of :data:`console.keys.KEYS`, plus those of the screens."""
 
     SCREEN_KEYS = (
@@ -107,7 +118,7 @@ class HelpDialog(_Dialog):
             yield Label("Greyed keys need the instructor role and a live link.  escape closes.", classes="hint")
 
 
-class ConfirmDialog(_Dialog):
+class ConfirmDialog(_Dialog[bool]):
     """Yes / no; ``y`` and ``n`` answer too."""
 
     BINDINGS = [*CANCEL, Binding("y", "answer(True)", "Yes"), Binding("n", "answer(False)", "No")]
@@ -131,7 +142,7 @@ class ConfirmDialog(_Dialog):
         self.dismiss(event.button.id == "yes")
 
 
-class NameDialog(_Dialog):
+class NameDialog(_Dialog[str]):
     """A name (by default letters, digits, - _ . as a snapshot name takes)."""
 
     def __init__(self, title: str, default: str, *, restrict: str = r"[A-Za-z0-9_.\-]*") -> None:
@@ -149,7 +160,7 @@ class NameDialog(_Dialog):
             self.dismiss(event.value.strip())
 
 
-class ChoiceDialog(_Dialog):
+class ChoiceDialog(_Dialog[str]):
     """Pick one of ``options`` ((label, value) pairs); enter picks the highlighted one."""
 
     def __init__(self, title: str, options: list[tuple[str, str]], *, empty: str) -> None:
@@ -169,7 +180,7 @@ class ChoiceDialog(_Dialog):
         self.dismiss(self._options[event.option_index][1])
 
 
-class ChannelsDialog(_Dialog):
+class ChannelsDialog(_Dialog[list[str]]):
     """Which strip-chart groups to plot: space toggles, enter applies."""
 
     BINDINGS = [*CANCEL, Binding("enter", "apply", "Apply", priority=True)]
@@ -193,11 +204,11 @@ MANOEUVRE_CONTROLS = ("elevator", "aileron", "rudder")
 MANOEUVRE_SHAPES = (("step", "step"), ("doublet", "doublet"), ("3-2-1-1", "3211"), ("pulse", "pulse"))
 
 
-class ManoeuvreDialog(_Dialog):
+class ManoeuvreDialog(SubmitDialog):
     """A handling-qualities test input: control, shape, amplitude (deg), unit width (s), delay (s).
     Returns the ``manoeuvre`` command's arguments (SI)."""
 
-    BINDINGS = [*CANCEL, Binding("ctrl+j", "inject", "Inject", show=False)]
+    BINDINGS = [*SubmitDialog.BINDINGS, Binding("ctrl+j", "ok", "Inject", show=False)]
     DEFAULT_CSS = """
     ManoeuvreDialog Grid { grid-size: 2; grid-columns: 22 28; height: auto; grid-gutter: 0 1; }
     ManoeuvreDialog Grid Label { padding-top: 1; }
@@ -226,25 +237,8 @@ class ManoeuvreDialog(_Dialog):
             yield Label("Positive amplitude: trailing edge down (elevator: nose down; aileron: roll left;\n"
                         "rudder: yaw left). The input adds to the pilot's and the trim.", classes="hint")  # fmt: skip
             with Horizontal(classes="buttons"):
-                yield Button("Inject", id="inject", variant="primary")
+                yield Button("Inject", id="ok", variant="primary")
                 yield Button("Cancel", id="cancel")
-
-    def on_button_pressed(self, event: Button.Pressed) -> None:
-        if event.button.id == "inject":
-            self.action_inject()
-        else:
-            self.dismiss(None)
-
-    def on_input_submitted(self, event: Input.Submitted) -> None:
-        self.action_inject()
-
-    def action_inject(self) -> None:
-        try:
-            args = self.arguments()
-        except ValueError as exc:
-            self.query_one("#error", Static).update(str(exc))
-            return
-        self.dismiss(args)
 
     def arguments(self) -> dict[str, Any]:
         control = str(self.query_one("#control", Select).value)

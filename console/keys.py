@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from textual.actions import parse
-from textual.binding import Binding
+from textual.binding import Binding, BindingType
 
 
 @dataclass(frozen=True)
@@ -121,7 +121,7 @@ KEY_BY_ACTION: dict[tuple[str, tuple[object, ...]], Key] = {_parsed(k.action): k
 """(action name, parameters) -> its key, as Textual's ``check_action`` is asked."""
 
 
-def bindings() -> list[Binding]:
+def bindings() -> list[BindingType]:
     """The screens' keys first: the footer shows them before the global ones (it truncates at 80 columns)."""
     ordered = [k for k in KEYS if k.screens] + [k for k in KEYS if not k.screens]
     return [Binding(k.key, k.action, k.label, show=k.footer, key_display=k.display) for k in ordered]

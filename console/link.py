@@ -10,7 +10,9 @@ from __future__ import annotations
 import asyncio
 import logging
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
+
+from textual.message import Message
 
 from console.messages import DaemonMessage, FrameArrived, LinkDown, LinkUp
 from ftelab.client import AsyncClient, ClientError
@@ -21,8 +23,23 @@ FRAME_HZ = 30.0
 RETRY_S = 1.0
 
 
+class Link(Protocol):
+    """What the app needs of its link: :class:`SimLink`, or a recorded stream in the tests."""
+
+    @property
+    def connected(self) -> bool: ...
+
+    async def run(self) -> None:
+        """Post the daemon's messages to the app until cancelled."""
+        ...
+
+    async def command(self, name: str, /, **args: Any) -> dict[str, Any]:
+        """Run a command; raises ftelab.client.CommandError or ClientError."""
+        ...
+
+
 class SimLink:
-    def __init__(self, socket_path: Path | None, *, role: str, post: Callable[[Any], object]) -> None:
+    def __init__(self, socket_path: Path | None, *, role: str, post: Callable[[Message], object]) -> None:
         self.socket_path = socket_path
         self.role = role
         self._post = post

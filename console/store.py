@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from console.values import number
+from console.values import finite, mapping, number
 
 HISTORY_S = 600.0
 """Longest strip-chart window (10 min)."""
@@ -28,10 +28,13 @@ UNMARKED_COMMANDS = frozenset({"snapshot_save", "record_start", "record_stop", "
 class Store:
     signals: tuple[str, ...] = ()
     latest: dict[str, Any] | None = None
-    """The newest frame as received."""
+    """The newest frame as received (its signals as :attr:`values`)."""
+    values: dict[str, float] = field(default_factory=dict)
+    """The newest frame's signals, each a float (NaN where the frame's value is not a number)."""
     catalogue: dict[str, Any] = field(default_factory=dict)
     role: str = "observer"
     events: deque[dict[str, Any]] = field(default_factory=lambda: deque(maxlen=5000))
+    """The events in the order of their wall-clock time (``wall_s``)."""
     alarms: dict[str, dict[str, Any]] = field(default_factory=dict)
     unacknowledged: set[str] = field(default_factory=set)
     markers: deque[tuple[float, str]] = field(default_factory=lambda: deque(maxlen=200))
@@ -81,6 +84,7 @@ class Store:
             return False
         sig = {str(k): number(v) for k, v in raw.items()}
         self.latest = {**frame, "t_s": t, "signals": sig}
+        self.values = sig
         self.frames += 1
         if t < self._last_t - 1e-9:  # reset, recall, seek: time went back; start the history again
             self._t[:] = np.nan
@@ -98,12 +102,27 @@ class Store:
         self._count = min(self._count + 1, self._n)
         return True
 
-    def add_event(self, event: dict[str, Any]) -> None:
-        self.events.append(event)
-        data = event.get("data") if isinstance(event.get("data"), dict) else {}
+    def add_event(self, event: dict[str, Any]) -> bool:
+        """Take an event, in its place in wall-clock order: True if it is the newest (it went at the
+        end), False if it went before others (an alarm the daemon sends again on connect; an
+        event without a wall-clock time counts as the newest)."""
+        wall = finite(event.get("wall_s"))
+        at = len(self.events)
+        while wall is not None and at > 0 and wall < number(self.events[at - 1].get("wall_s"), -math.inf):
+            at -= 1
+        newest = at == len(self.events)
+        if newest:
+            self.events.append(event)
+        else:
+            if len(self.events) == self.events.maxlen:  # full: the oldest goes, as an append would drop it
+                self.events.popleft()
+                at = max(0, at - 1)
+            self.events.insert(at, event)
+        data = mapping(event.get("data"))
         t = number(event.get("t_s"))
         if event.get("kind") in MARKED_KINDS and data.get("command") not in UNMARKED_COMMANDS and math.isfinite(t):
             self.markers.append((t, str(data.get("command") or event.get("kind", ""))))
+        return newest
 
     def add_alarm(self, alarm: dict[str, Any]) -> None:
         if "id" not in alarm:
@@ -120,10 +139,6 @@ class Store:
         self.unacknowledged.clear()
 
     # --- read -----------------------------------------------------------------------------
-    @property
-    def values(self) -> dict[str, float]:
-        return (self.latest or {}).get("signals", {})
-
     def history(self, names: list[str], window_s: float, max_points: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """(t, {name: values}) over the last ``window_s``, decimated to ``max_points``."""
         if self._count == 0:

@@ -48,3 +48,8 @@ def items(m: Mapping[str, Any], key: str) -> list[Any]:
     """A list in a map (``items(cat, "engines")``), empty if absent or not a list."""
     part = m.get(key) if isinstance(m, Mapping) else None
     return list(part) if isinstance(part, (list, tuple)) else []
+
+
+Signals = Mapping[str, object]
+"""A frame's signals by name: the store's are floats (NaN where the daemon's value was not a
+number); a drawing reads each with :func:`finite`, so it takes any map."""

@@ -11,21 +11,25 @@ choices comes from the daemon's weather catalogue.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Awaitable, Callable
+import functools
+from typing import Any, Iterator
 
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.dom import DOMNode
 from textual.timer import Timer
-from textual.widget import Widget
 from textual.widgets import Button, Input, Label, Select, Static
 
 from console.dialogs import ChoiceDialog, ConfirmDialog, NameDialog
+from console.forms import drop_down, field_text, form_row
+from console.host import Console
 from console.panels import weather_form as wf
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from console.store import Store
 from console.units import parse_number
 from console.values import finite
+from console.workers import start
 from ftelab.client import ClientError, CommandError
 
 PREVIEW_DELAY_S = 0.3
@@ -41,17 +45,10 @@ SELECTS = {
 """The form's drop-downs, likewise."""
 SPEC_TITLES = {"8785c": "MIL-F-8785C", "1797": "MIL-HDBK-1797"}
 """The documents whose turbulence scale lengths the ``spec`` choices name."""
-Send = Callable[..., Awaitable[dict[str, Any]]]
 
 
 class _Body(VerticalScroll, can_focus=False):
     """The form's scroll area: tab goes straight to the first field (the keys scroll it as they move)."""
-
-
-def _select(options: list[tuple[str, str]], value: str, **kw: Any) -> Select[str]:
-    """A compact drop-down without a blank entry, on ``value`` if it is offered (else the first)."""
-    values = [v for _, v in options]
-    return Select(options, value=value if value in values else values[0], allow_blank=False, compact=True, **kw)
 
 
 def _options(values: tuple[Any, ...], labels: dict[str, str] | None = None) -> list[tuple[str, str]]:
@@ -82,10 +79,10 @@ class EnvironmentPanel(Vertical):
     EnvironmentPanel Button.add { margin-left: 4; min-width: 0; }
     """
 
-    def __init__(self, store: Store, send: Send, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, console: Console, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
-        self.send = send
+        self.console = console
         self.daemon_weather: dict[str, Any] | None = None
         """The daemon's weather as last read or applied (SI mapping)."""
         self.extras: dict[str, Any] = {}
@@ -117,35 +114,35 @@ class EnvironmentPanel(Vertical):
             with Horizontal(id="env-cols"):
                 with Vertical(classes="env-col"):
                     yield Label("Surface wind (at 20 ft AGL)", classes="section")
-                    yield self._row("from (deg true)", Input("", compact=True, id="surface-from", placeholder="none"))
-                    yield self._row("speed (kt)", Input("", compact=True, id="surface-speed", placeholder="none"))
+                    yield form_row("from (deg true)", Input("", compact=True, id="surface-from", placeholder="none"))
+                    yield form_row("speed (kt)", Input("", compact=True, id="surface-speed", placeholder="none"))
                     yield Label("Turbulence", classes="section")
-                    yield self._row("intensity", _select(_options(intensities), "none", id="turb-intensity"))
-                    yield self._row("W20 (kt)", Input("", compact=True, id="turb-w20"), kind="explicit")
+                    yield form_row("intensity", drop_down(_options(intensities), "none", id="turb-intensity"))
+                    yield form_row("W20 (kt)", Input("", compact=True, id="turb-w20"), kind="explicit")
                     poes = r.choices("turbulence.poe", wf.POES)
-                    yield self._row(
+                    yield form_row(
                         "exceedance prob.",
-                        _select([(f"{float(p):g}", f"{float(p):g}") for p in poes], "0.001", id="turb-poe"),
+                        drop_down([(f"{float(p):g}", f"{float(p):g}") for p in poes], "0.001", id="turb-poe"),
                         kind="explicit",
                     )
                     yield self._drop_down(
                         "spec (scale lengths)", "turb-spec", "turbulence.spec", defaults=wf.SPECS, value="8785c", labels=SPEC_TITLES
                     )
-                    yield self._row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
+                    yield form_row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
                     yield Label("Atmosphere", classes="section")
-                    yield self._row("ISA deviation (K = °C)", Input("0", compact=True, id="isa"))
-                    yield self._row("QNH (hPa)", Input("1013.25", compact=True, id="qnh"))
-                    yield self._row(
+                    yield form_row("ISA deviation (K = °C)", Input("0", compact=True, id="isa"))
+                    yield form_row("QNH (hPa)", Input("1013.25", compact=True, id="qnh"))
+                    yield form_row(
                         "visibility",
                         Input("40", compact=True, id="vis"),
-                        _select(_options(tuple(wf.VIS_UNITS)), "km", id="vis-unit", classes="small"),
+                        drop_down(_options(tuple(wf.VIS_UNITS)), "km", id="vis-unit", classes="small"),
                     )
                     yield self._drop_down("precipitation", "precip", "precipitation", defaults=wf.PRECIPITATIONS, value="none")
                     yield self._drop_down(
                         "precipitation type", "precip-type", "precipitation_type", defaults=wf.PRECIPITATION_TYPES, value="rain"
                     )
                     levels = [(f"{i} {name}", str(i)) for i, name in enumerate(wf.THUNDERSTORMS)]
-                    yield self._row("thunderstorm", _select(levels, "0", id="thunder"))
+                    yield form_row("thunderstorm", drop_down(levels, "0", id="thunder"))
                 with Vertical(classes="env-col"):
                     yield Label(f"Wind layers (MSL, increasing; at most {r.max_items('layers[].alt', wf.MAX_LAYERS)})", classes="section")
                     yield Horizontal(
@@ -165,15 +162,11 @@ class EnvironmentPanel(Vertical):
                         classes="hint",
                     )
 
-    @staticmethod
-    def _row(title: str, *fields: Widget, kind: str = "") -> Horizontal:
-        return Horizontal(Label(title), *fields, classes=f"frow {'k-' + kind if kind else ''}")
-
     def _drop_down(
         self, title: str, ident: str, name: str, *, defaults: tuple[Any, ...], value: str, labels: dict[str, str] | None = None
     ) -> Horizontal:
         """A row with a drop-down of the weather catalogue's choices for ``name`` (``defaults`` where it names none)."""
-        return self._row(title, _select(_options(self.ranges.choices(name, defaults), labels), value, id=ident))
+        return form_row(title, drop_down(_options(self.ranges.choices(name, defaults), labels), value, id=ident))
 
     def _layer_row(self, row: wf.Row) -> Horizontal:
         return Horizontal(
@@ -189,7 +182,7 @@ class EnvironmentPanel(Vertical):
             Label("", classes="rownum"),
             Input(row[0], compact=True, classes="base"),
             Input(row[1], compact=True, classes="tops"),
-            _select(_options(covers), cover, classes="cover"),
+            drop_down(_options(covers), cover, classes="cover"),
             classes="cloud-row",
         )
 
@@ -209,8 +202,7 @@ class EnvironmentPanel(Vertical):
 
     # --- the form <-> values ----------------------------------------------------------------
     def _val(self, ident: str) -> str:
-        w = self.query_one(f"#{ident}")
-        return str(w.value) if isinstance(w, (Input, Select)) else ""
+        return field_text(self, ident)
 
     def read_form(self) -> wf.FormValues:
         layers = [
@@ -330,7 +322,7 @@ class EnvironmentPanel(Vertical):
         self._show_state()
 
     def preview(self) -> None:
-        self.run_worker(self._preview, group="weather-preview", exclusive=True, exit_on_error=False)
+        start(self, self._preview, group="weather-preview")
 
     async def _preview(self) -> None:
         if not self.modified:
@@ -342,7 +334,7 @@ class EnvironmentPanel(Vertical):
             self._show_state()
             return
         try:
-            await self.send("weather", weather=wmap, preview=True)
+            await self.console.send("weather", weather=wmap, preview=True)
         except CommandError as exc:
             self.check = ("error", f"the daemon says: {exc.message}")
         except ClientError as exc:
@@ -399,14 +391,14 @@ class EnvironmentPanel(Vertical):
 
     # --- talking to the daemon --------------------------------------------------------------
     def refresh_from_daemon(self) -> None:
-        self.run_worker(self._refresh, group="weather-get", exclusive=True, exit_on_error=False)
+        start(self, self._refresh, group="weather-get")
 
     async def _refresh(self, *, force: bool = False) -> dict[str, Any] | None:
         """Read the daemon's weather; put it in the form unless edits are staged (``force``: even then)."""
         if not self.offered:
             return None
         try:
-            reply = await self.send("weather_get")
+            reply = await self.console.send("weather_get")
         except (CommandError, ClientError) as exc:
             if force:
                 self.app.notify(str(exc), title="weather_get", severity="error")
@@ -430,7 +422,7 @@ class EnvironmentPanel(Vertical):
         self._show_state()
 
     def action_apply(self) -> None:
-        self.run_worker(self._apply, group="weather-apply", exclusive=True, exit_on_error=False)
+        start(self, self._apply, group="weather-apply")
 
     async def _apply(self) -> None:
         self._cancel_preview()  # the apply's own verdict (applied or refused) is the one shown
@@ -443,48 +435,45 @@ class EnvironmentPanel(Vertical):
             self._refuse(str(exc))
             self.app.notify(f"{exc}. Nothing was sent.", title="Weather refused", severity="error", timeout=8)
             return
-        app: Any = self.app
         errors: list[str] = []
-        result = await app.try_command("weather", on_error=errors.append, weather=wmap)
+        result = await self.console.try_command("weather", on_error=errors.append, weather=wmap)
         if result is None:
             self._refuse(f"the daemon refused it: {errors[0] if errors else 'no reply'}")
             return
         w = wf.weather_of(result)
         if w is not None:
             await self.fill(w)
-        app.notify(f"Weather applied: {wf.summary(w)}")
+        self.app.notify(f"Weather applied: {wf.summary(w)}")
 
     def action_revert(self) -> None:
-        self.run_worker(self._revert, group="weather-get", exclusive=True, exit_on_error=False)
+        start(self, self._revert, group="weather-get")
 
     async def _revert(self) -> None:
         if await self._refresh(force=True) is not None:
             self.app.notify("The daemon's current weather is in the form")
 
     # --- rows --------------------------------------------------------------------------------
-    def _focused_row(self) -> Horizontal | None:
-        w = self.app.focused
+    def _focus_path(self) -> Iterator[DOMNode]:
+        """The focused widget and its containers, up to this panel."""
+        w: DOMNode | None = self.app.focused
         while w is not None and w is not self:
-            if isinstance(w, Horizontal) and (w.has_class("layer-row") or w.has_class("cloud-row")):
-                return w
-            w = w.parent  # type: ignore[assignment]
-        return None
+            yield w
+            w = w.parent
+
+    def _focused_row(self) -> Horizontal | None:
+        rows = (w for w in self._focus_path() if isinstance(w, Horizontal) and (w.has_class("layer-row") or w.has_class("cloud-row")))
+        return next(rows, None)
 
     def _in_clouds(self) -> bool:
-        w = self.app.focused
-        while w is not None and w is not self:
-            if w.id in ("clouds", "add-cloud") or (isinstance(w, Horizontal) and w.has_class("cloud-row")):
-                return True
-            w = w.parent  # type: ignore[assignment]
-        return False
+        return any(w.id in ("clouds", "add-cloud") or (isinstance(w, Horizontal) and w.has_class("cloud-row")) for w in self._focus_path())
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         event.stop()
         if event.button.id in ("add-layer", "add-cloud"):
-            self.run_worker(self._add_row(clouds=event.button.id == "add-cloud"), group="weather-rows", exit_on_error=False)
+            start(self, functools.partial(self._add_row, clouds=event.button.id == "add-cloud"), group="weather-rows", exclusive=False)
 
     def action_add_row(self) -> None:
-        self.run_worker(self._add_row(), group="weather-rows", exit_on_error=False)
+        start(self, self._add_row, group="weather-rows", exclusive=False)
 
     async def _add_row(self, *, clouds: bool | None = None) -> None:
         if not self.query("#layers"):
@@ -506,7 +495,7 @@ class EnvironmentPanel(Vertical):
         self._edited()
 
     def action_delete_row(self) -> None:
-        self.run_worker(self._delete_row(), group="weather-rows", exit_on_error=False)
+        start(self, self._delete_row, group="weather-rows", exclusive=False)
 
     async def _delete_row(self) -> None:
         row = self._focused_row()
@@ -525,13 +514,12 @@ class EnvironmentPanel(Vertical):
 
     # --- presets, gust, storm ------------------------------------------------------------------
     def action_preset(self) -> None:
-        self.run_worker(self._preset, group="weather-preset", exclusive=True, exit_on_error=False)
+        start(self, self._preset, group="weather-preset")
 
     async def _preset(self) -> None:
-        app: Any = self.app
         names = [str(n) for n in self.store.catalogue.get("weather_presets") or [] if isinstance(n, str)]
         try:
-            reply = await self.send("weather_get")
+            reply = await self.console.send("weather_get")
             names = sorted(set(names) | {str(n) for n in reply.get("presets") or [] if isinstance(n, str)})
         except (CommandError, ClientError):
             pass  # the catalogue's bundled names will do
@@ -541,52 +529,48 @@ class EnvironmentPanel(Vertical):
                 return
             if self.modified:
                 text = f"Apply the preset {name!r}? The staged edits of this form are dropped."
-                app.push_screen(
+                self.app.push_screen(
                     ConfirmDialog("Apply a preset", text, yes="Apply preset"), lambda yes: self._apply_preset(name) if yes else None
                 )
             else:
                 self._apply_preset(name)
 
-        app.push_screen(ChoiceDialog("Apply a weather preset", [(n, n) for n in names], empty="The daemon offers no presets."), chosen)
+        self.app.push_screen(ChoiceDialog("Apply a weather preset", [(n, n) for n in names], empty="The daemon offers no presets."), chosen)
 
     def _apply_preset(self, name: str) -> None:
-        app: Any = self.app
 
         async def then(result: dict[str, Any] | None) -> None:
             w = wf.weather_of(result)
             if w is not None:
                 await self.fill(w)
 
-        app.command("weather_preset", done=f"Weather preset {name!r} applied", then=then, name=name)
+        self.console.command("weather_preset", done=f"Weather preset {name!r} applied", then=then, name=name)
 
     def action_save_preset(self) -> None:
-        app: Any = self.app
         title = "Save the daemon's weather now as a preset" + (" (the staged edits are not applied, so not saved)" if self.modified else "")
 
         def save(name: str | None) -> None:
             if name:
-                app.command("weather_save", done=f"Weather preset {name!r} saved to {{path}}", name=name)
+                self.console.command("weather_save", done=f"Weather preset {name!r} saved to {{path}}", name=name)
 
-        app.push_screen(NameDialog(title, "my_weather", restrict=r"[A-Za-z0-9_\-]*"), save)
+        self.app.push_screen(NameDialog(title, "my_weather", restrict=r"[A-Za-z0-9_\-]*"), save)
 
     def action_gust(self) -> None:
-        app: Any = self.app
 
         def trigger(args: dict[str, Any] | None) -> None:
             if args:
-                app.command(
+                self.console.command(
                     "gust", done=f"1-cosine gust on {args['axis']}: {args['amplitude_mps']:.1f} m/s over {args['length_m']:.0f} m", **args
                 )
 
-        app.push_screen(GustDialog(), trigger)
+        self.app.push_screen(GustDialog(), trigger)
 
     def action_storm(self) -> None:
-        app: Any = self.app
         values = self.store.values
 
         def place(args: dict[str, Any] | None) -> None:
             if args:
                 done = "Storm cell removed" if args.get("clear") else "Storm cell placed"
-                app.command("storm", done=done, then=lambda _r: self.refresh_from_daemon(), **args)
+                self.console.command("storm", done=done, then=lambda _r: self.refresh_from_daemon(), **args)
 
-        app.push_screen(StormDialog(finite(values.get("north_m")), finite(values.get("east_m"))), place)
+        self.app.push_screen(StormDialog(finite(values.get("north_m")), finite(values.get("east_m"))), place)

@@ -44,8 +44,8 @@ class EventLog(RichLog):
     EventLog { height: 1fr; }
     """
 
-    def __init__(self, **kw: Any) -> None:
-        super().__init__(max_lines=5000, wrap=True, markup=False, highlight=False, **kw)
+    def __init__(self, *, id: str | None = None) -> None:
+        super().__init__(max_lines=5000, wrap=True, markup=False, highlight=False, id=id)
 
     def add(self, event: dict[str, Any]) -> None:
         self.write(event_line(event))

@@ -16,9 +16,11 @@ from typing import Any
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.widgets import Button, Input, Label, Select, Static
+from textual.widget import Widget
+from textual.widgets import Input, Label, Select, Static
 
 from console.dialogs import CANCEL, SubmitDialog
+from console.forms import drop_down, form_row
 from console.units import DEG, FT, KT, parse_number, parse_whole
 
 PARAM_UNITS: dict[str, tuple[str, float]] = {"rad": ("deg", DEG), "rad/s": ("deg/s", DEG), "%": ("%", 1.0), "1": ("", 1.0)}
@@ -204,24 +206,18 @@ class ScheduleDialog(SubmitDialog):
             with VerticalScroll():
                 yield self._row(
                     "Mode",
-                    Select([(m.replace("_", " "), m) for m in it.modes], value=self.mode, allow_blank=False, compact=True, id="mode"),
+                    drop_down([(m.replace("_", " "), m) for m in it.modes], self.mode, id="mode"),
                 )
                 for m, params in it.modes.items():
                     for p in params:
                         yield self._param_row(m, p)
-                yield self._row("Start", Select([(t, k) for k, t in STARTS], value="now", allow_blank=False, compact=True, id="start"))
+                yield self._row("Start", drop_down([(t, k) for k, t in STARTS], "now", id="start"))
                 yield self._row("  at sim time", Input(f"{math.ceil(self.now_s + 10.0):.0f}", compact=True, id="at"), "s", kind="at")
                 yield self._row("  after a delay of", Input("10", compact=True, id="after"), "s", kind="after")
                 sig = self.signals[0] if self.signals else "alt_msl_m"
                 yield self._row(
                     "  signal",
-                    Select(
-                        [(f"{SIGNALS[s][0]} ({SIGNALS[s][1]})", s) for s in self.signals],
-                        value=sig,
-                        allow_blank=False,
-                        compact=True,
-                        id="signal",
-                    ),
+                    drop_down([(f"{SIGNALS[s][0]} ({SIGNALS[s][1]})", s) for s in self.signals], sig, id="signal"),
                     kind="crossing",
                 )
                 yield self._row(
@@ -229,34 +225,28 @@ class ScheduleDialog(SubmitDialog):
                 )
                 yield self._row(
                     "  while it is",
-                    Select([("rising", "rising"), ("falling", "falling")], value="rising", allow_blank=False, compact=True, id="sense"),
+                    drop_down([("rising", "rising"), ("falling", "falling")], "rising", id="sense"),
                     kind="crossing",
                 )
                 yield self._row("  MTBF", Input("600", compact=True, id="mtbf"), "s", kind="random")
                 yield self._row("  seed", Input("0", compact=True, id="seed"), kind="random")
-                yield self._row("End", Select([(t, k) for k, t in ENDS], value="none", allow_blank=False, compact=True, id="end"))
+                yield self._row("End", drop_down([(t, k) for k, t in ENDS], "none", id="end"))
                 yield self._row("  until sim time", Input("", compact=True, id="until"), "s", kind="until")
                 yield self._row("  for", Input("30", compact=True, id="for"), "s", kind="for")
             yield Static("", id="error")
             yield Label(f"t now = {self.now_s:.1f} s.  enter or ctrl+s arms, escape cancels; tab moves.", classes="hint")
-            with Horizontal(classes="buttons"):
-                yield Button("Arm", id="ok", variant="error", compact=True)
-                yield Button("Cancel", id="cancel", compact=True)
+            yield self.buttons("Arm", variant="error")
 
     @staticmethod
-    def _row(title: str, field: Any, unit: str = "", *, kind: str = "", unit_id: str | None = None) -> Horizontal:
-        return Horizontal(Label(title), field, Label(unit, classes="unit", id=unit_id), classes=f"frow {'k-' + kind if kind else ''}")
+    def _row(title: str, field: Widget, unit: str = "", *, kind: str = "", unit_id: str | None = None) -> Horizontal:
+        return form_row(title, field, Label(unit, classes="unit", id=unit_id), kind=kind)
 
     def _param_row(self, mode: str, p: dict[str, Any]) -> Horizontal:
         title, unit, factor = param_display(p)
         lo, hi = param_range(p)
         if p["name"] == "direction":
-            field: Any = Select(
-                [("+1: to the positive limit", "1"), ("-1: to the negative limit", "-1")],
-                value="1",
-                allow_blank=False,
-                compact=True,
-                id=f"p-{mode}-{p['name']}",
+            field: Widget = drop_down(
+                [("+1: to the positive limit", "1"), ("-1: to the negative limit", "-1")], "1", id=f"p-{mode}-{p['name']}"
             )
         else:
             hint = f"{lo:.4g}..{hi:.4g}" + ("" if p.get("required") else ", blank: where it is")

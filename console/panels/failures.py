@@ -10,7 +10,7 @@ item, ``U`` clears everything after a y/n.
 
 from __future__ import annotations
 
-from typing import Any, Awaitable, Callable
+from typing import Any
 
 from rich.console import Group
 from rich.table import Table
@@ -20,15 +20,15 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Static
 
 from console.dialogs import ConfirmDialog
+from console.host import Console, Reply
 from console.panels.failure_dialog import SIGNALS, FailureItem, ScheduleDialog, crossing_signals, failure_items, param_display
 from console.store import Store
 from console.values import finite
+from console.workers import start
 from ftelab.client import ClientError, CommandError
 
 POLL_S = 0.5
 SYSTEMS = ("engines", "flight controls", "instruments")
-
-Send = Callable[..., Awaitable[dict[str, Any]]]
 
 
 def _t(v: float) -> str:
@@ -85,16 +85,16 @@ class FailuresPanel(Horizontal):
     FailuresPanel #fail-armed { height: auto; margin-top: 1; }
     """
 
-    def __init__(self, store: Store, send: Send, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, console: Console, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
-        self.send = send
+        self.console = console
         self.items: dict[str, FailureItem] = {}
         self.listing: dict[str, list[dict[str, Any]]] = {"armed": [], "active": []}
         self._listing_t: float | None = None
         """Sim time the listing's countdowns refer to (they run on from it with the frames)."""
         self._built_for: tuple[str, ...] | None = None
-        self.table = DataTable(id="failure-table", cursor_type="row", zebra_stripes=True)
+        self.table: DataTable[str | Text] = DataTable(id="failure-table", cursor_type="row", zebra_stripes=True)
         self.heading = Static("", id="fail-title")
         self.active_box = Static("", id="fail-active")
         self.armed_box = Static("", id="fail-armed")
@@ -155,23 +155,20 @@ class FailuresPanel(Horizontal):
 
     # --- the daemon's lists ---------------------------------------------------------------
     def _poll_tick(self) -> None:
-        app: Any = self.app
-        if app.active_tab == "failures" and app.link.connected and self.items:
+        if self.console.active_tab == "failures" and self.console.live and self.items:
             self.poll()
 
     def poll(self) -> None:
-        self.run_worker(
-            self._poll, group="failures-poll", exclusive=True, exit_on_error=False
-        )  # the function: a cancelled worker leaves no coroutine unawaited
+        start(self, self._poll, group="failures-poll")
 
     async def _poll(self) -> None:
         try:
-            listing = await self.send("failures")
+            listing = await self.console.send("failures")
         except (CommandError, ClientError):
             return  # no link, or a source without failures: the lists stay as they were
         self.set_listing(listing)
 
-    def set_listing(self, listing: dict[str, Any] | None) -> None:
+    def set_listing(self, listing: Reply | None) -> None:
         if not isinstance(listing, dict):
             return
         self.listing = {k: [e for e in listing.get(k) or [] if isinstance(e, dict)] for k in ("armed", "active")}
@@ -259,7 +256,7 @@ class FailuresPanel(Horizontal):
             self.app.notify("No failure selected (this source may offer none).", severity="warning")
         return it
 
-    def _after(self, result: dict[str, Any] | None) -> None:
+    def _after(self, result: Reply | None) -> None:
         if result is not None and "armed" in result:
             self.set_listing(result)
         else:
@@ -272,45 +269,42 @@ class FailuresPanel(Horizontal):
         if it.needs_values(it.first_mode):
             self.action_schedule()
             return
-        app: Any = self.app
-        app.command("fail", done=f"{it.id} {it.first_mode.replace('_', ' ')}: failed now", then=self._after, id=it.id, mode=it.first_mode)
+        self.console.command(
+            "fail", done=f"{it.id} {it.first_mode.replace('_', ' ')}: failed now", then=self._after, id=it.id, mode=it.first_mode
+        )
 
     def action_schedule(self) -> None:
         it = self._item_or_say()
         if it is None:
             return
         now = finite((self.store.latest or {}).get("t_s")) or 0.0
-        app: Any = self.app
 
         def arm(args: dict[str, Any] | None) -> None:
             if args:
                 what = f"{args['id']} {args['mode'].replace('_', ' ')}: " + (
                     "failed now" + end_text(args) if trigger_text(args).startswith("now") else f"armed ({trigger_text(args)})"
                 )
-                app.command("fail", done=what, then=self._after, **args)
+                self.console.command("fail", done=what, then=self._after, **args)
 
-        app.push_screen(ScheduleDialog(it, crossing_signals(self.store.catalogue), now_s=now), arm)
+        self.app.push_screen(ScheduleDialog(it, crossing_signals(self.store.catalogue), now_s=now), arm)
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         event.stop()
-        app: Any = self.app
-        if app.check_action("panel", ("schedule",)):
+        if self.console.check_action("panel", ("schedule",)):
             self.action_schedule()
 
     def action_clear(self) -> None:
         it = self._item_or_say()
         if it is None:
             return
-        app: Any = self.app
-        app.command("failure_clear", done=f"{it.id}: failure cleared", then=self._after, id=it.id)
+        self.console.command("failure_clear", done=f"{it.id}: failure cleared", then=self._after, id=it.id)
 
     def action_clear_all(self) -> None:
-        app: Any = self.app
         n_active, n_armed = len(self.listing["active"]), len(self.listing["armed"])
 
         def clear(yes: bool | None) -> None:
             if yes:
-                app.command("failure_clear_all", done="Every failure cleared and disarmed", then=self._after)
+                self.console.command("failure_clear_all", done="Every failure cleared and disarmed", then=self._after)
 
         text = f"End every active failure ({n_active}) and disarm every armed one ({n_armed})?"
-        app.push_screen(ConfirmDialog("Clear all failures", text, yes="Clear all", danger=True), clear)
+        self.app.push_screen(ConfirmDialog("Clear all failures", text, yes="Clear all", danger=True), clear)

@@ -9,7 +9,7 @@ confirmation here.
 from __future__ import annotations
 
 import functools
-from typing import Any, Awaitable, Callable
+from typing import Any
 
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
@@ -18,16 +18,16 @@ from textual.validation import Number
 from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
+from console.host import Console
 from console.store import Store
 from console.units import parse_number
 from console.widgets.envelope import CgEnvelope
+from console.workers import start
 from ftelab.client import ClientError, CommandError
 
 LB_PER_KG = 1.0 / 0.45359237  # exact by the definition of the pound (NIST SP 811)
 PREVIEW_DELAY_S = 0.25
 """Wait this long after the last keystroke before asking the daemon for a preview."""
-
-Send = Callable[..., Awaitable[dict[str, Any]]]
 
 
 class LoadingPanel(Horizontal):
@@ -46,10 +46,10 @@ class LoadingPanel(Horizontal):
     LoadingPanel .buttons Button { margin-right: 1; }
     """
 
-    def __init__(self, store: Store, send: Send, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, console: Console, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
-        self.send = send
+        self.console = console
         self._preview_timer: Timer | None = None
         self.last_preview: dict[str, Any] | None = None
 
@@ -138,7 +138,7 @@ class LoadingPanel(Horizontal):
             self.action_refill()
 
     def preview(self) -> None:
-        self.run_worker(self._preview, group="loading-preview", exclusive=True, exit_on_error=False)
+        start(self, self._preview, group="loading-preview")
 
     async def _preview(self) -> None:
         result = await self._send(preview=True)
@@ -146,7 +146,7 @@ class LoadingPanel(Horizontal):
             self._show(result, applied=False)
 
     def action_apply(self) -> None:
-        self.run_worker(self._apply, group="loading-apply", exclusive=True, exit_on_error=False)
+        start(self, self._apply, group="loading-apply")
 
     async def _apply(self, confirm: bool = False) -> None:
         result = await self._send(confirm=confirm)
@@ -165,7 +165,7 @@ class LoadingPanel(Horizontal):
         flags = {"preview": True} if preview else {"confirm": confirm}
         try:
             args = self.arguments()
-            return await self.send("loading", **flags, **args)
+            return await self.console.send("loading", **flags, **args)
         except CommandError as exc:
             if exc.code == "out_of_limits" and not (preview or confirm):
                 text = f"{exc.message}\n\nApply this loading although it is outside the profile's limits?"
@@ -178,16 +178,16 @@ class LoadingPanel(Horizontal):
 
     def _confirmed(self, yes: bool | None) -> None:
         if yes:
-            self.run_worker(functools.partial(self._apply, confirm=True), group="loading-apply", exclusive=True, exit_on_error=False)
+            start(self, functools.partial(self._apply, confirm=True), group="loading-apply")
 
     def action_refill(self) -> None:
-        self.run_worker(self._refill, group="loading-refill", exclusive=True, exit_on_error=False)
+        start(self, self._refill, group="loading-refill")
 
     action_revert = action_refill
 
     async def _refill(self) -> None:
         try:
-            status = await self.send("status")
+            status = await self.console.send("status")
         except (CommandError, ClientError) as exc:
             self._problem(str(exc))
             return

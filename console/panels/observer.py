@@ -25,8 +25,8 @@ class ObserverPanel(Horizontal):
     ObserverPanel StripChart { height: 12; }
     """
 
-    def __init__(self, store: Store, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
         self.window_s = WINDOWS_S[1]
         self.groups: list[str] = list(DEFAULT_GROUPS)

@@ -10,6 +10,7 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Input, Label, Select, Static
 
 from console.dialogs import SubmitDialog
+from console.forms import drop_down, field_text, form_row
 from console.units import parse_number
 from console.values import finite
 from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_FPS, MPS_PER_KT
@@ -72,18 +73,8 @@ class _FormDialog(SubmitDialog):
     _FormDialog #error { color: $error; height: auto; }
     """
 
-    @staticmethod
-    def row(title: str, *fields: Any, kind: str = "") -> Horizontal:
-        return Horizontal(Label(title), *fields, classes=f"frow {'k-' + kind if kind else ''}")
-
-    def buttons(self, ok: str) -> Horizontal:
-        return Horizontal(
-            Button(ok, id="ok", variant="primary", compact=True), Button("Cancel", id="cancel", compact=True), classes="buttons"
-        )
-
     def _value(self, ident: str) -> str:
-        w = self.query_one(f"#{ident}")
-        return str(w.value) if isinstance(w, (Input, Select)) else ""
+        return field_text(self, ident)
 
 
 class GustDialog(_FormDialog):
@@ -92,27 +83,21 @@ class GustDialog(_FormDialog):
     def compose(self) -> ComposeResult:
         with Vertical():
             yield Label("1-cosine gust", classes="title")
-            yield self.row(
+            yield form_row(
                 "Amplitude",
                 Input("15", compact=True, id="amplitude"),
-                Select([(u, u) for u in SPEED_UNITS], value="kt", allow_blank=False, compact=True, id="amp-unit", classes="unit"),
+                drop_down([(u, u) for u in SPEED_UNITS], "kt", id="amp-unit", classes="unit"),
             )
-            yield self.row(
+            yield form_row(
                 "Build-up length",
                 Input("350", compact=True, id="length"),
-                Select([(u, u) for u in LENGTH_UNITS], value="ft", allow_blank=False, compact=True, id="len-unit", classes="unit"),
+                drop_down([(u, u) for u in LENGTH_UNITS], "ft", id="len-unit", classes="unit"),
             )
             axes = [("w: along body z (+ down)", "w"), ("v: along body y (+ right)", "v"), ("u: along body x (+ forward)", "u")]
-            yield self.row("Axis", Select(axes, value="w", allow_blank=False, compact=True, id="axis"))
-            yield self.row(
+            yield form_row("Axis", drop_down(axes, "w", id="axis"))
+            yield form_row(
                 "Shape",
-                Select(
-                    [("full: up and back down", "full"), ("hold: up, then hold", "hold")],
-                    value="full",
-                    allow_blank=False,
-                    compact=True,
-                    id="shape",
-                ),
+                drop_down([("full: up and back down", "full"), ("hold: up, then hold", "hold")], "full", id="shape"),
             )
             yield Static("", id="error")
             yield Label(
@@ -145,16 +130,16 @@ class StormDialog(_FormDialog):
                 ("at a position (north, east)", "position"),
                 ("remove the storm cell", "clear"),
             ]
-            yield self.row("Where", Select(places, value="ahead", allow_blank=False, compact=True, id="where"))
-            yield self.row("  distance ahead", Input("2", compact=True, id="ahead"), Label("nm", classes="unit"), kind="ahead")
-            yield self.row(
+            yield form_row("Where", drop_down(places, "ahead", id="where"))
+            yield form_row("  distance ahead", Input("2", compact=True, id="ahead"), Label("nm", classes="unit"), kind="ahead")
+            yield form_row(
                 "  north", Input(f"{self._north / M_PER_NMI:.2f}", compact=True, id="north"), Label("nm", classes="unit"), kind="position"
             )
-            yield self.row(
+            yield form_row(
                 "  east", Input(f"{self._east / M_PER_NMI:.2f}", compact=True, id="east"), Label("nm", classes="unit"), kind="position"
             )
-            yield self.row("Downdraft radius", Input("3300", compact=True, id="radius"), Label("ft", classes="unit"), kind="size")
-            yield self.row("Peak outflow", Input("40", compact=True, id="outflow"), Label("kt", classes="unit"), kind="size")
+            yield form_row("Downdraft radius", Input("3300", compact=True, id="radius"), Label("ft", classes="unit"), kind="size")
+            yield form_row("Peak outflow", Input("40", compact=True, id="outflow"), Label("kt", classes="unit"), kind="size")
             yield Static("", id="error")
             yield Label(
                 f"The aircraft is at north {self._north / M_PER_NMI:.2f} nm, east "

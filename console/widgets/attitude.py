@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Any, Mapping
 
 from rich.text import Text
 
 from console.braille import Canvas, Sprite, rotate
-from console.values import finite
+from console.values import Signals, finite
 from console.widgets.drawing import LADDER, NA, SYMBOL, show, text_centered
 
 HORIZON = "bold bright_white"
@@ -27,7 +26,7 @@ def attitude_geometry(width: int, height: int) -> tuple[float, float, float, flo
     return cx, cy, ppd, radius
 
 
-def attitude_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
+def attitude_canvas(values: Signals, width: int, height: int) -> Canvas:
     """Sky/ground with the horizon rotated by bank and shifted by pitch, ladder, bank scale, symbol.
 
     Conventions: phi + = right wing down, so the horizon turns counter-clockwise on the screen
@@ -119,6 +118,6 @@ def _aircraft_symbol(c: Canvas, cx: float, cy: float, radius: float) -> None:
     c.fill_polygon([(cx - 1, cy - 1), (cx + 1, cy - 1), (cx + 1, cy + 1), (cx - 1, cy + 1)], SYMBOL)
 
 
-def draw_attitude(values: Mapping[str, Any], width: int, height: int) -> Text:
+def draw_attitude(values: Signals, width: int, height: int) -> Text:
     """The attitude indicator as rich Text of ``height`` lines of ``width`` cells."""
     return attitude_canvas(values, width, height).render()

@@ -22,8 +22,8 @@ class CanvasWidget(Widget):
     CanvasWidget { width: 1fr; height: 1fr; }
     """
 
-    def __init__(self, store: Store, **kw: Any) -> None:
-        super().__init__(**kw)
+    def __init__(self, store: Store, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
         self._seen: tuple[Any, ...] | None = None
         self._drawn: tuple[Any, ...] | None = None

@@ -7,11 +7,9 @@ None and reads "----".
 
 from __future__ import annotations
 
-from typing import Any, Mapping
-
 from console.braille import Canvas
 from console.units import Q
-from console.values import finite
+from console.values import Signals, finite
 
 NA = "----"
 TITLE = "bold cyan"
@@ -20,7 +18,7 @@ SYMBOL = "bold yellow"
 BUG = "bold magenta"
 
 
-def show(values: Mapping[str, Any], name: str) -> str:
+def show(values: Signals, name: str) -> str:
     """The signal in its display unit, as the units table formats it (stripped), or '----'."""
     return Q[name].text(finite(values.get(name))).strip()
 

@@ -11,7 +11,7 @@ from rich.text import Text
 
 from console.braille import Canvas
 from console.store import Store
-from console.values import finite, items, section
+from console.values import Signals, finite, items, section
 from console.widgets.canvas_widget import CanvasWidget
 from console.widgets.drawing import NA, TITLE
 
@@ -92,9 +92,7 @@ def _range(vals: Sequence[float], pad_frac: float, min_span: float) -> tuple[flo
     return mid - span * (0.5 + pad_frac), mid + span * (0.5 + pad_frac)
 
 
-def envelope_canvas(
-    values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None
-) -> Canvas:
+def envelope_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Canvas:
     """The chart of ``width`` x ``height`` cells (x: CG % MAC increasing to the right, y: mass kg up)."""
     c = Canvas(width, height)
     c.text(0, 0, "CG ENVELOPE  mass kg vs CG % MAC"[:width], TITLE)
@@ -168,7 +166,7 @@ def _txt(mass: float | None, cg: float | None) -> str:
     return f"{ms}  {cs}"
 
 
-def draw_envelope(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Text:
+def draw_envelope(values: Signals, catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Text:
     """The chart as rich Text of exactly ``height`` lines of ``width`` cells."""
     return envelope_canvas(values, catalogue, width, height, preview).render()
 
@@ -176,8 +174,8 @@ def draw_envelope(values: Mapping[str, Any], catalogue: Mapping[str, Any], width
 class CgEnvelope(CanvasWidget):
     """The CG envelope chart with the present loading and an optional preview."""
 
-    def __init__(self, store: Store, **kw: Any) -> None:
-        super().__init__(store, **kw)
+    def __init__(self, store: Store, *, id: str | None = None) -> None:
+        super().__init__(store, id=id)
         self.preview: Preview | None = None
 
     def set_preview(self, mass_kg: float | None, cg_x_mac: float | None, ok: bool) -> None:

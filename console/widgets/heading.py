@@ -5,16 +5,15 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Any, Mapping
 
 from console.braille import Canvas, Sprite
-from console.values import finite
+from console.values import Signals, finite
 from console.widgets.drawing import BUG, LADDER, NA, SYMBOL, TITLE, show, text_centered, text_right, wrap360
 
 _CARD = {0: "N", 90: "E", 180: "S", 270: "W"}
 
 
-def heading_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
+def heading_canvas(values: Signals, width: int, height: int) -> Canvas:
     """A heading-up compass rose (when there is room) or a heading tape, with the magenta
     ground-track bug.  psi and track are true, clockwise from north."""
     c = Canvas(width, height)

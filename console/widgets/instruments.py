@@ -20,7 +20,7 @@ from typing import Any, Mapping
 from rich.text import Text
 
 from console.braille import Mosaic
-from console.values import finite
+from console.values import Signals, finite
 from console.widgets.attitude import attitude_canvas
 from console.widgets.canvas_widget import CanvasWidget
 from console.widgets.heading import heading_canvas
@@ -74,7 +74,7 @@ failure (pitot, static, attitude, heading) changes while the true state stays on
 A stream without them (an old recording) falls back to the true values."""
 
 
-def cockpit_values(values: Mapping[str, Any]) -> Mapping[str, Any]:
+def cockpit_values(values: Signals) -> Signals:
     """``values`` with the true air data and attitude replaced by their indicated counterparts."""
     if not any(ind in values for ind in COCKPIT_SIGNALS.values()):
         return values
@@ -86,7 +86,7 @@ def cockpit_values(values: Mapping[str, Any]) -> Mapping[str, Any]:
     return out
 
 
-def panel_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Mosaic:
+def panel_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Mosaic:
     """The whole panel of ``width`` x ``height`` cells."""
     c = Mosaic(width, height)
     for name, b in panel_layout(width, height).items():
@@ -108,7 +108,7 @@ def panel_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width:
     return c
 
 
-def draw_panel(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Text:
+def draw_panel(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Text:
     """The panel as rich Text of exactly ``height`` lines of ``width`` cells."""
     return panel_canvas(values, catalogue, width, height).render()
 

@@ -21,8 +21,8 @@ class Readouts(Widget):
     Readouts { width: 30; height: 1fr; padding: 0 1; }
     """
 
-    def __init__(self, store: Store, names: tuple[str, ...] = OBSERVER_READOUTS, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, names: tuple[str, ...] = OBSERVER_READOUTS, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
         self.names = names
 

@@ -17,8 +17,8 @@ class StatusBar(Widget):
     StatusBar { height: 2; background: $panel; color: $text; padding: 0 1; }
     """
 
-    def __init__(self, store: Store, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
         self.link = "connecting"
         self.link_ok = False

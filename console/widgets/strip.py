@@ -43,8 +43,8 @@ def window_label(window_s: float) -> str:
 
 
 class StripChart(PlotextPlot):
-    def __init__(self, store: Store, group: Group, *, window_s: float = 120.0, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, group: Group, *, window_s: float = 120.0) -> None:
+        super().__init__()
         self.store = store
         self.group = group
         self.window_s = window_s

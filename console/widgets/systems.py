@@ -8,11 +8,11 @@ from typing import Any, Mapping
 
 from console.braille import Canvas
 from console.units import DEG, Q
-from console.values import finite, items, section
+from console.values import Signals, finite, items, section
 from console.widgets.drawing import NA, TITLE, level_bar, position_bar, show
 
 
-def engine_count(values: Mapping[str, Any], catalogue: Mapping[str, Any]) -> int:
+def engine_count(values: Signals, catalogue: Mapping[str, Any]) -> int:
     """Engines in the catalogue, else as many as the frame has throttle_i signals."""
     engines = items(catalogue, "engines")
     if engines:
@@ -39,7 +39,7 @@ def surface_range(catalogue: Mapping[str, Any], name: str, v: float | None) -> t
     return lo, hi
 
 
-def _surface_lines(values: Mapping[str, Any], catalogue: Mapping[str, Any], suffix: str, n: int) -> list[tuple[str, str | None]]:
+def _surface_lines(values: Signals, catalogue: Mapping[str, Any], suffix: str, n: int) -> list[tuple[str, str | None]]:
     out: list[tuple[str, str | None]] = []
     for name, lab, ends, flip in _SURFACE_BARS:
         v = finite(values.get(f"{name}{suffix}"))
@@ -49,7 +49,7 @@ def _surface_lines(values: Mapping[str, Any], catalogue: Mapping[str, Any], suff
     return out
 
 
-def systems_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
+def systems_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """Per-engine throttle % and thrust kN, flap deg, trims (and surfaces when there is room) as
     bars within the catalogue's surface range, then a few numbers."""
     c = Canvas(width, height)

@@ -9,7 +9,7 @@ from typing import Any, Mapping
 
 from console.braille import Canvas
 from console.units import FPM, FT, KT
-from console.values import finite, section
+from console.values import Signals, finite, section
 from console.widgets.drawing import BUG, LADDER, NA, TITLE, show
 
 TREND_S = 6.0
@@ -96,7 +96,7 @@ def tape_canvas(
     return c
 
 
-def asi_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
+def asi_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """The airspeed tape (CAS kt) with the never-exceed band in red when the profile gives Vne."""
     cas = finite(values.get("cas_mps"))
     vne = finite(section(catalogue, "limits").get("vne_mps"))
@@ -110,7 +110,7 @@ def asi_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: i
     )
 
 
-def alt_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
+def alt_canvas(values: Signals, width: int, height: int) -> Canvas:
     """The altimeter tape (ft MSL) with the 6 s trend vector from the vertical speed."""
     alt, vs = finite(values.get("alt_msl_m")), finite(values.get("vs_mps"))
     trend = None if alt is None or vs is None else (alt + vs * TREND_S) * FT
@@ -132,7 +132,7 @@ def vsi_scale_fpm(vs_fpm: float | None) -> float:
     return next((s for s in VSI_SCALES_FPM if v <= s), VSI_SCALES_FPM[-1])
 
 
-def vsi_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
+def vsi_canvas(values: Signals, width: int, height: int) -> Canvas:
     """Vertical speed (fpm, + up) as a bar from the zero mark on a linear, auto-ranging scale."""
     c = Canvas(width, height)
     vs = finite(values.get("vs_mps"))

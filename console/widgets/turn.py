@@ -6,10 +6,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any, Mapping
 
 from console.braille import Canvas, Sprite, rotate
-from console.values import finite
+from console.values import Signals, finite
 from console.widgets.drawing import LADDER, NA, SYMBOL, TITLE, show, text_centered, text_right
 
 STANDARD_RATE_DPS = 3.0
@@ -21,7 +20,7 @@ BALL_FULL_DEG = 15.0
 """Inclinometer display scale: the ball reaches the end of the tube at 15 deg of apparent-gravity tilt."""
 
 
-def turn_rate_dps(values: Mapping[str, Any]) -> float | None:
+def turn_rate_dps(values: Signals) -> float | None:
     """Euler heading rate psi-dot = (q sin phi + r cos phi) / cos theta, deg/s (Etkin, Dynamics of
     Atmospheric Flight, 3-2-1 Euler kinematics); None if a term is missing or theta is +-90 deg."""
     q, r, phi, theta = (finite(values.get(n)) for n in ("q_radps", "r_radps", "phi_rad", "theta_rad"))
@@ -30,7 +29,7 @@ def turn_rate_dps(values: Mapping[str, Any]) -> float | None:
     return math.degrees((q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta))
 
 
-def ball_offset(values: Mapping[str, Any]) -> float | None:
+def ball_offset(values: Signals) -> float | None:
     """The inclinometer ball position, -1 (left end) .. +1 (right end).
 
     The ball feels only gravity and the tube's reaction, so it settles along the apparent gravity,
@@ -94,7 +93,7 @@ def _turn_fixed(width: int, height: int) -> Sprite:
     return c.sprite()
 
 
-def turn_canvas(values: Mapping[str, Any], width: int, height: int) -> Canvas:
+def turn_canvas(values: Signals, width: int, height: int) -> Canvas:
     """Rear-view miniature aircraft banked with the turn rate, standard-rate index marks, slip ball."""
     c = Canvas(width, height)
     c.stamp(_turn_fixed(width, height))

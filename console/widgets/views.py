@@ -15,7 +15,7 @@ from rich.text import Text
 
 from console.braille import Canvas, Mosaic, rotate, to_screen
 from console.units import KT
-from console.values import finite, items, section
+from console.values import Signals, finite, items, section
 from console.widgets.canvas_widget import CanvasWidget
 from console.widgets.drawing import NA, TITLE, show, wrap360
 
@@ -51,6 +51,9 @@ def silhouette(catalogue: Mapping[str, Any]) -> Silhouette:
     span, area = finite(geo.get("span_m")), finite(geo.get("wing_area_m2"))
     fighter = span is not None and area is not None and area > 0 and span * span / area < FIGHTER_MAX_ASPECT
     b = 0.31 if fighter else 0.62  # half span / length: F-16 9.1 m / 15.0 m, C310 11.3 m / 8.9 m
+    side: Pts
+    rear: tuple[Pts, ...]
+    top: tuple[Pts, ...]
     if fighter:
         side = (
             (0.5, 0.0),
@@ -156,7 +159,7 @@ def _frame(width: int, height: int, title: str) -> tuple[Canvas, float, float, f
     return c, cx, cy, max(2.0, min(c.dots_x / 2.0, 2.0 * rows) - 1.0)
 
 
-def side_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
+def side_view(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """Seen from the right wing, nose to the right: theta + nose up (counter-clockwise on screen),
     the velocity vector at gamma (+ climbing) and alpha marked from the body axis down to it."""
     c, cx, cy, r = _frame(width, height, "PITCH (right wing)")
@@ -180,7 +183,7 @@ def side_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: in
     return c
 
 
-def rear_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
+def rear_view(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """Seen from behind (right wing on the right): phi + right wing down, a clockwise turn on the
     screen; the yellow arc shows the roll rate p (+ right wing down), 1.5 deg of arc per deg/s."""
     c, cx, cy, r = _frame(width, height, "ROLL (from behind)")
@@ -210,7 +213,7 @@ def rear_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: in
     return c
 
 
-def top_view(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
+def top_view(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Canvas:
     """Seen from above, north up: heading psi clockwise from north; the magenta ground-track vector
     (track, length ~ GS), the cyan air-relative velocity at psi + beta (beta + = velocity to the
     right of the nose, length ~ TAS), and a green arrow where the wind goes (wind_n/e)."""
@@ -264,7 +267,7 @@ def views_layout(width: int, height: int) -> list[tuple[int, int, int, int]]:
     return [(0, k * hv, width, hv) for k in range(3)]
 
 
-def views_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Mosaic:
+def views_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Mosaic:
     """The three views of ``width`` x ``height`` cells."""
     c = Mosaic(width, height)
     for draw, (col, row, w, h) in zip((side_view, rear_view, top_view), views_layout(width, height)):
@@ -272,7 +275,7 @@ def views_canvas(values: Mapping[str, Any], catalogue: Mapping[str, Any], width:
     return c
 
 
-def draw_views(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int) -> Text:
+def draw_views(values: Signals, catalogue: Mapping[str, Any], width: int, height: int) -> Text:
     """The three views as rich Text of exactly ``height`` lines of ``width`` cells."""
     return views_canvas(values, catalogue, width, height).render()
 
