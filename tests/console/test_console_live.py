@@ -4,6 +4,13 @@ Oracle throughout: the daemon's own state, read through an independent blocking 
 (``status``, frames), after the console's keystrokes; and the issue's behaviour contract (every
 screen switches, loading applies and out-of-limit loadings need a confirmation, freeze/resume,
 an injected doublet moves the elevator, a lost daemon is reported and the link comes back).
+
+Each keystroke is followed by a wait for the state it produces (:func:`until`), never by a wait
+of some time: a loaded machine makes the test slower, not wrong.  Where a test shows that a key
+did *nothing*, a later key whose effect is visible (``?``, the help) is the proof that the keys
+before it were handled.  What happens in simulated time (a doublet) is read from the frames'
+history, not sampled while the test waits (a key press may return seconds later on a loaded
+machine).
 """
 
 from __future__ import annotations
@@ -14,10 +21,12 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
+import numpy as np
 import pytest
+from textual.command import CommandList, CommandPalette
 
 from console.app import ConsoleApp
-from console.dialogs import ConfirmDialog, ManoeuvreDialog
+from console.dialogs import ConfirmDialog, HelpDialog, ManoeuvreDialog
 from console.keys import TABS
 from ftelab.client import Client
 from tests.ftelab.daemon_helpers import DaemonProcess
@@ -36,6 +45,7 @@ def status(d: DaemonProcess) -> dict[str, Any]:
 
 
 async def until(pilot: Any, predicate: Callable[[], bool], timeout: float = 20.0, what: str = "") -> None:
+    """Let the app run until ``predicate()`` holds (polled every 50 ms); fail after ``timeout`` s."""
     t_end = time.monotonic() + timeout
     while time.monotonic() < t_end:
         if predicate():
@@ -46,6 +56,24 @@ async def until(pilot: Any, predicate: Callable[[], bool], timeout: float = 20.0
 
 async def connected(pilot: Any, app: ConsoleApp) -> None:
     await until(pilot, lambda: app.link.connected and app.store.latest is not None and app.store.catalogue != {}, 15.0, "the link")
+
+
+async def keys_handled(pilot: Any, app: ConsoleApp, *keys: str) -> None:
+    """Press ``keys``, then ``?``: once the help shows on the main screen alone, every key before it
+    was handled and none opened a dialog.  Then close the help."""
+    await pilot.press(*keys, "question_mark")
+    await until(pilot, lambda: isinstance(app.screen, HelpDialog), what=f"the help after {keys}")
+    assert len(app.screen_stack) == 2, app.screen_stack  # the main screen and the help: no other dialog opened
+    await pilot.press("escape")
+    await until(pilot, lambda: app.screen is app.screen_stack[0], what="the help closed")
+
+
+def palette_offers(app: ConsoleApp, label: str) -> bool:
+    """The command palette is open and its highlighted (first) command is ``label``."""
+    if not isinstance(app.screen, CommandPalette):
+        return False
+    commands = app.screen.query_one(CommandList)
+    return commands.highlighted == 0 and label in str(commands.get_option_at_index(0).prompt)
 
 
 async def type_into(pilot: Any, ident: str, text: str) -> None:
@@ -72,20 +100,20 @@ async def test_every_screen_switches_from_its_number_key(daemon: DaemonProcess) 
         assert walls == sorted(walls)
         for i, (tid, _title) in enumerate(TABS):
             await pilot.press(str(i + 1))
-            await pilot.pause(0.15)
-            assert app.active_tab == tid
             panel = app.panels[tid]
-            assert panel.size.width > 40 and panel.size.height > 10, (tid, panel.size)
+            await until(
+                pilot,
+                lambda tid=tid, panel=panel: app.active_tab == tid and panel.size.width > 40 and panel.size.height > 10,
+                what=f"the {tid} screen shown and laid out",
+            )
         await pilot.press("question_mark")
-        await pilot.pause(0.1)
-        assert type(app.screen).__name__ == "HelpDialog"
+        await until(pilot, lambda: isinstance(app.screen, HelpDialog), what="the help")
         await pilot.press("escape")
-        await pilot.pause(0.1)
-        assert app.screen is app.screen_stack[0]
+        await until(pilot, lambda: app.screen is app.screen_stack[0], what="the help closed")
         await pilot.press("ctrl+p")  # the command palette runs the same actions by name
-        await pilot.pause(0.3)
+        await until(pilot, lambda: isinstance(app.screen, CommandPalette), what="the command palette")
         await pilot.press(*"Freeze/Run")
-        await pilot.pause(0.5)
+        await until(pilot, lambda: palette_offers(app, "Freeze/Run"), what="Freeze/Run offered first by the palette")
         await pilot.press("enter")
         await until(pilot, lambda: app.store.latest["state"] == "frozen", what="frozen from the palette")
         await pilot.press("space")
@@ -101,12 +129,10 @@ async def test_loading_applies_and_out_of_limits_needs_confirmation(daemon: Daem
         tanks = [t["name"] for t in app.store.catalogue["tanks"]]
         await type_into(pilot, "fuel-0", "300")
         await pilot.press("ctrl+s")
+        await until(
+            pilot, lambda: abs(status(daemon)["loading"]["fuel_kg"][tanks[0]] - 300.0) <= 1.0, 5.0, "the new fuel in the daemon"
+        )  # within the burn since the change
         s = status(daemon)
-        t_end = time.monotonic() + 5.0
-        while abs(s["loading"]["fuel_kg"][tanks[0]] - 300.0) > 1.0 and time.monotonic() < t_end:
-            await pilot.pause(0.1)
-            s = status(daemon)
-        assert s["loading"]["fuel_kg"][tanks[0]] == pytest.approx(300.0, abs=1.0)  # burn since the change
         await until(pilot, lambda: abs(app.store.values["mass_kg"] - s["loading"]["mass_kg"]) < 1.0, what="the new mass in the frames")
 
         await type_into(pilot, "cg", "45")
@@ -130,9 +156,9 @@ async def test_freeze_resume_and_a_doublet(daemon: DaemonProcess) -> None:
         await connected(pilot, app)
         await pilot.press("space")
         await until(pilot, lambda: app.store.latest["state"] == "frozen", what="frozen")
-        t0 = app.store.latest["t_s"]
-        await pilot.pause(0.5)
-        assert status(daemon)["t_s"] == pytest.approx(t0, abs=1e-9)
+        t0, n0 = app.store.latest["t_s"], app.store.frames
+        await until(pilot, lambda: app.store.frames >= n0 + 15, what="15 frames while frozen (half a second at 30 Hz)")
+        assert app.store.latest["t_s"] == pytest.approx(t0, abs=1e-9) and status(daemon)["t_s"] == pytest.approx(t0, abs=1e-9)
         await pilot.press("space")
         await until(pilot, lambda: app.store.latest["state"] == "running" and app.store.latest["t_s"] > t0 + 0.2, what="running again")
 
@@ -142,13 +168,21 @@ async def test_freeze_resume_and_a_doublet(daemon: DaemonProcess) -> None:
         await type_into(pilot, "amplitude", "3")
         await pilot.press("enter")
         await until(pilot, lambda: not isinstance(app.screen, ManoeuvreDialog), what="the dialog to close")
-        peak = 0.0
-        t_end = time.monotonic() + 4.0
-        while time.monotonic() < t_end:
-            peak = max(peak, abs(app.store.values["elevator_rad"] - trim))
-            await pilot.pause(0.03)
+
+        def injected() -> float | None:
+            """The sim time of the daemon's event for the manoeuvre command, once it is in the log."""
+            return next((e["t_s"] for e in app.store.events if e.get("data", {}).get("command") == "manoeuvre"), None)
+
+        await until(pilot, lambda: injected() is not None, what="the manoeuvre event")
+        t_inj = injected()
+        assert t_inj is not None
+        # the doublet: two unit widths of 1 s from the command (no delay); a second more for the actuator
+        await until(pilot, lambda: app.store.latest["t_s"] > t_inj + 3.0, what="the doublet over, in sim time")
+        t, cols = app.store.history(["elevator_rad"], app.store.latest["t_s"] - t_inj + 1.0, 100_000)
+        during = (t >= t_inj) & (t <= t_inj + 3.0)
+        assert during.sum() >= 10  # the history's 10 Hz samples cover it
+        peak = float(np.nanmax(np.abs(cols["elevator_rad"][during] - trim)))
         assert peak == pytest.approx(math.radians(3.0), rel=0.15)  # the actuator lag trims the peak a little
-        assert any(e.get("data", {}).get("command") == "manoeuvre" for e in app.store.events)
 
 
 async def test_observer_mode_greys_out_what_changes_the_flight(daemon: DaemonProcess) -> None:
@@ -157,9 +191,7 @@ async def test_observer_mode_greys_out_what_changes_the_flight(daemon: DaemonPro
         await connected(pilot, app)
         assert app.store.role == "observer"
         assert app.check_action("toggle_freeze", ()) is None and app.check_action("cycle_window", ()) is True
-        await pilot.press("space", "x", "m")
-        await pilot.pause(0.3)
-        assert app.screen is app.screen_stack[0]  # no dialog opened
+        await keys_handled(pilot, app, "space", "x", "m")  # no dialog opened
         assert status(daemon)["state"] == "running"
 
 
@@ -175,16 +207,18 @@ async def test_resizing_and_garbage_do_not_crash(daemon: DaemonProcess) -> None:
             app.action_show_tab(tid)
             for size in ((80, 24), (60, 15), (200, 60), (160, 48)):
                 await pilot.resize_terminal(*size)
-                await pilot.pause(0.05)
+                await until(pilot, lambda size=size: tuple(app.size) == size, what=f"the {tid} screen at {size}")
         app.post_message(FrameArrived({"t_s": "soon", "signals": {"alt_msl_m": "high"}}))
         app.post_message(FrameArrived({"t_s": 1.0, "signals": {"alt_msl_m": "high", "cas_mps": None}}))
         app.post_message(DaemonMessage({"type": "alarm", "severity": 3}))
         app.post_message(DaemonMessage({"type": "event", "t_s": "x", "data": 5}))
-        await pilot.pause(0.3)
+        # messages are handled in order: once the last one is in the log, the others were handled too
+        await until(pilot, lambda: any(e.get("t_s") == "x" for e in app.store.events), what="the garbage handled")
+        n = app.store.frames
         await until(
             pilot,
-            lambda: isinstance(app.store.values.get("alt_msl_m"), float) and math.isfinite(app.store.values["alt_msl_m"]),
-            what="a good frame again",
+            lambda: app.store.frames > n and math.isfinite(app.store.values.get("alt_msl_m", math.nan)),
+            what="a good frame after the garbage",
         )
         assert app.is_running
 

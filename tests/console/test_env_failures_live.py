@@ -7,13 +7,14 @@ contract: a failure scheduled from the keyboard is armed with its trigger in SI 
 ft / kt / deg), fires, acts (the engine's thrust goes), shows as active in the list and the
 header, and clears; the weather staged in the form changes nothing until it is applied in one
 command; a bad value or a bad layer order is refused in place and changes nothing.
+
+As in test_console_live, each keystroke is followed by a wait for the state it produces.
 """
 
 from __future__ import annotations
 
 import io
 import math
-import time
 from typing import Any
 
 import pytest
@@ -26,7 +27,7 @@ from console.panels.failure_dialog import ScheduleDialog
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from ftelab.client import Client
 from sim_core.units import M_PER_FT, MPS_PER_KT
-from tests.console.test_console_live import connected, type_into, until
+from tests.console.test_console_live import connected, keys_handled, type_into, until
 from tests.ftelab.daemon_helpers import DaemonProcess
 
 
@@ -70,10 +71,9 @@ async def choose(pilot: Any, ident: str, value: str) -> None:
     values = [v for _, v in sel._options]  # noqa: SLF001 - the order the FTE sees
     steps = values.index(value) - values.index(sel.value)
     await pilot.press("enter")
-    await pilot.pause(0.1)
+    await until(pilot, lambda: sel.expanded, what=f"the {ident} drop-down open")
     await pilot.press(*(["down"] * steps if steps > 0 else ["up"] * -steps), "enter")
-    await pilot.pause(0.1)
-    assert sel.value == value, (ident, sel.value, value)
+    await until(pilot, lambda: not sel.expanded and sel.value == value, what=f"{value!r} chosen in {ident}")
 
 
 async def add_layer(pilot: Any, env: Any, values: tuple[str, str, str]) -> None:
@@ -126,7 +126,7 @@ async def test_a_flameout_scheduled_from_the_keyboard_is_armed_fires_shows_and_c
         await type_into(pilot, "for", "600")
         await pilot.press("enter")
         await until(pilot, lambda: not isinstance(app.screen, ScheduleDialog), what="the dialog to close")
-
+        await until(pilot, lambda: ask(daemon, "failures")["armed"] != [], 5.0, "the failure armed in the daemon")  # sent on close
         armed = ask(daemon, "failures")["armed"]
         assert [(a["id"], a["mode"], a["after_s"], a["for_s"]) for a in armed] == [("engine.1", "flameout", 2.0, 600.0)]
         await until(pilot, lambda: "engine.1" in text_of(panel.armed_box), 3.0, "the armed list")
@@ -158,8 +158,8 @@ async def test_bad_values_are_refused_in_the_dialog_and_a_crossing_is_armed_in_s
         await choose(pilot, "mode", "power_loss")
         await type_into(pilot, "p-power_loss-percent", "150")
         await pilot.press("enter")
-        await pilot.pause(0.3)
-        assert app.screen is dialog and "0..100" in str(dialog.query_one("#error", Static).content)
+        await until(pilot, lambda: "0..100" in str(dialog.query_one("#error", Static).content), what="the refusal in the dialog")
+        assert app.screen is dialog
         assert _no_failures(ask(daemon, "failures"))  # nothing was sent
 
         await type_into(pilot, "p-power_loss-percent", "50")
@@ -247,8 +247,9 @@ async def test_gust_and_storm_from_their_dialogs(daemon: DaemonProcess) -> None:
         await until(pilot, lambda: isinstance(app.screen, GustDialog), what="the gust dialog")
         await type_into(pilot, "amplitude", "0")
         await pilot.press("enter")
-        await pilot.pause(0.2)
-        assert isinstance(app.screen, GustDialog) and "non-zero" in str(app.screen.query_one("#error", Static).content)
+        dialog = app.screen
+        await until(pilot, lambda: "non-zero" in str(dialog.query_one("#error", Static).content), what="the refusal in the dialog")
+        assert app.screen is dialog
         await type_into(pilot, "amplitude", "10")
         await pilot.press("enter")
         await until(pilot, lambda: any(e.get("kind") == "gust" for e in app.store.events), what="the gust event")
@@ -272,18 +273,13 @@ async def test_an_observer_sees_the_lists_and_cannot_act(daemon: DaemonProcess) 
     async with app.run_test(size=(80, 24)) as pilot:
         await connected(pilot, app)
         await pilot.press("5")
-        await pilot.pause(0.3)
+        await until(pilot, lambda: app.active_tab == "failures", what="the Failures screen")
         assert app.check_action("panel", ("fail_now",)) is None and app.check_action("panel", ("schedule",)) is None
-        await pilot.press("f", "F", "enter", "U")
-        await pilot.pause(0.3)
-        assert app.screen is app.screen_stack[0]  # no dialog opened
+        await keys_handled(pilot, app, "f", "F", "enter", "U")  # no dialog opened
         assert _no_failures(ask(daemon, "failures"))
         await pilot.press("6")
         env = app.panels["environment"]
         await until(pilot, lambda: env.daemon_weather is not None, what="the daemon's weather")
         assert env.query_one("#surface-from", Input).disabled and app.check_action("panel", ("apply",)) is None
         assert app.check_action("panel", ("revert",)) is True
-        t_end = time.monotonic() + 0.5
-        while time.monotonic() < t_end:
-            await pilot.pause(0.05)
-        assert "read-only" in text_of(env.state, 80)
+        await until(pilot, lambda: "read-only" in text_of(env.state, 80), what="the form marked read-only")
