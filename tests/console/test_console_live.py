@@ -180,7 +180,7 @@ async def test_freeze_resume_and_a_doublet(daemon: DaemonProcess) -> None:
         await until(pilot, lambda: app.store.latest["t_s"] > t_inj + 3.0, what="the doublet over, in sim time")
         t, cols = app.store.history(["elevator_rad"], app.store.latest["t_s"] - t_inj + 1.0, 100_000)
         during = (t >= t_inj) & (t <= t_inj + 3.0)
-        assert during.sum() >= 10  # the history's 10 Hz samples cover it
+        assert during.sum() >= 6, t  # the history (10 Hz at most) samples each 1 s plateau
         peak = float(np.nanmax(np.abs(cols["elevator_rad"][during] - trim)))
         assert peak == pytest.approx(math.radians(3.0), rel=0.15)  # the actuator lag trims the peak a little
 

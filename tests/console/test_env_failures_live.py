@@ -118,6 +118,9 @@ async def test_a_flameout_scheduled_from_the_keyboard_is_armed_fires_shows_and_c
     async with app.run_test(size=(160, 48)) as pilot:
         await connected(pilot, app)
         panel = await on_failures(pilot, app, "engine.1")
+        # frozen while it is armed: the 2 s delay is sim time, so the armed state stays to be looked at
+        await pilot.press("space")
+        await until(pilot, lambda: app.store.latest["state"] == "frozen", what="frozen")
         await pilot.press("F")
         await until(pilot, lambda: isinstance(app.screen, ScheduleDialog), what="the schedule dialog")
         await choose(pilot, "start", "after")
@@ -134,6 +137,8 @@ async def test_a_flameout_scheduled_from_the_keyboard_is_armed_fires_shows_and_c
         assert "ARMED (1)" in shown and "after 2 s, for 600 s" in shown and " s" in shown.split("for 600 s")[1]  # the countdown
         assert "armed" in str(panel.table.get_cell("engine.1", "state"))
 
+        await pilot.press("space")
+        await until(pilot, lambda: app.store.latest["state"] == "running", what="running again")
         await until(pilot, lambda: "ACTIVE (1)" in text_of(panel.active_box), 10.0, "the failure to fire")
         assert "FAIL engine.1" in str(app.status_bar.render())
         assert "FAILED flameout" in str(panel.table.get_cell("engine.1", "state"))
