@@ -8,20 +8,20 @@ an injected doublet moves the elevator, a lost daemon is reported and the link c
 Each keystroke is followed by a wait for the state it produces (:func:`until`), never by a wait
 of some time: a loaded machine makes the test slower, not wrong.  Where a test shows that a key
 did *nothing*, a later key whose effect is visible (``?``, the help) is the proof that the keys
-before it were handled.  What happens in simulated time (a doublet) is read from the frames'
-history, not sampled while the test waits (a key press may return seconds later on a loaded
-machine).
+before it were handled.  What happens in simulated time (a doublet) is read from every frame the
+daemon publishes (:class:`FrameLog`), not sampled while the test waits: a key press may return
+seconds later on a loaded machine.
 """
 
 from __future__ import annotations
 
 import asyncio
 import math
+import threading
 import time
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 import pytest
 from textual.command import CommandList, CommandPalette
 
@@ -42,6 +42,37 @@ def daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped
 def status(d: DaemonProcess) -> dict[str, Any]:
     with Client.connect(d.socket, client="test-oracle") as c:
         return c.command("status")
+
+
+class FrameLog:
+    """The frames the daemon publishes (``signals`` only), read in a thread by an independent
+    blocking client while the ``with`` block runs: what happens in sim time, however slowly the
+    console (on this event loop) takes its frames on a loaded machine."""
+
+    def __init__(self, d: DaemonProcess, signals: list[str]) -> None:
+        self.frames: list[tuple[float, dict[str, float]]] = []
+        self._client = Client.connect(d.socket, client="test-oracle")
+        self._client.subscribe(frames_hz=30.0, signals=signals)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._read, daemon=True)
+
+    def _read(self) -> None:
+        for f in self._client.frames():
+            self.frames.append((f["t_s"], f["signals"]))
+            if self._stop.is_set():
+                return
+
+    def t_s(self) -> float:
+        return self.frames[-1][0] if self.frames else -math.inf
+
+    def __enter__(self) -> FrameLog:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5.0)
+        self._client.close()
 
 
 async def until(pilot: Any, predicate: Callable[[], bool], timeout: float = 20.0, what: str = "") -> None:
@@ -162,26 +193,26 @@ async def test_freeze_resume_and_a_doublet(daemon: DaemonProcess) -> None:
         await pilot.press("space")
         await until(pilot, lambda: app.store.latest["state"] == "running" and app.store.latest["t_s"] > t0 + 0.2, what="running again")
 
-        trim = app.store.values["elevator_trim_rad"]
-        await pilot.press("m")
-        await until(pilot, lambda: isinstance(app.screen, ManoeuvreDialog), what="the manoeuvre dialog")
-        await type_into(pilot, "amplitude", "3")
-        await pilot.press("enter")
-        await until(pilot, lambda: not isinstance(app.screen, ManoeuvreDialog), what="the dialog to close")
-
         def injected() -> float | None:
             """The sim time of the daemon's event for the manoeuvre command, once it is in the log."""
             return next((e["t_s"] for e in app.store.events if e.get("data", {}).get("command") == "manoeuvre"), None)
 
-        await until(pilot, lambda: injected() is not None, what="the manoeuvre event")
-        t_inj = injected()
-        assert t_inj is not None
-        # the doublet: two unit widths of 1 s from the command (no delay); a second more for the actuator
-        await until(pilot, lambda: app.store.latest["t_s"] > t_inj + 3.0, what="the doublet over, in sim time")
-        t, cols = app.store.history(["elevator_rad"], app.store.latest["t_s"] - t_inj + 1.0, 100_000)
-        during = (t >= t_inj) & (t <= t_inj + 3.0)
-        assert during.sum() >= 6, t  # the history (10 Hz at most) samples each 1 s plateau
-        peak = float(np.nanmax(np.abs(cols["elevator_rad"][during] - trim)))
+        trim = app.store.values["elevator_trim_rad"]
+        await pilot.press("m")
+        await until(pilot, lambda: isinstance(app.screen, ManoeuvreDialog), what="the manoeuvre dialog")
+        await type_into(pilot, "amplitude", "3")
+        with FrameLog(daemon, ["elevator_rad"]) as published:
+            await pilot.press("enter")
+            await until(pilot, lambda: not isinstance(app.screen, ManoeuvreDialog), what="the dialog to close")
+            await until(pilot, lambda: injected() is not None, what="the manoeuvre event")
+            t_inj = injected()
+            assert t_inj is not None
+            # the doublet: two unit widths of 1 s from the command (no delay); a second more for the actuator
+            await until(pilot, lambda: published.t_s() > t_inj + 3.0, what="the doublet over, in sim time")
+
+        during = [s["elevator_rad"] for t, s in published.frames if t_inj <= t <= t_inj + 3.0]
+        assert len(during) >= 30  # 30 Hz for 3 s (a slow reader may miss some)
+        peak = max(abs(e - trim) for e in during)
         assert peak == pytest.approx(math.radians(3.0), rel=0.15)  # the actuator lag trims the peak a little
 
 
