@@ -1,7 +1,7 @@
 """The ftelab console: a Textual app an FTE drives from the keyboard, over SSH if need be.
 
 Telemetry arrives in the link worker (:mod:`console.link`) and lands in the :class:`Store`; the
-screens repaint on their own timers (numbers at 10 Hz, strip charts at 3 Hz), so a slow terminal
+screens repaint on their own timers (numbers at 10 Hz, strip charts at 2 Hz), so a slow terminal
 always shows the newest state.  Every command goes to the daemon; the console keeps no flight
 state of its own.  It imports the signals, the codec and the client library only.
 """
@@ -23,6 +23,7 @@ from textual.widgets import Footer, TabbedContent, TabPane, Tabs
 from textual.worker import Worker, WorkerState
 
 from console.dialogs import ChannelsDialog, ChoiceDialog, ConfirmDialog, HelpDialog, ManoeuvreDialog, NameDialog
+from console.host import Reply, Then
 from console.keys import KEY_BY_ACTION, KEYS, TABS, TIME_SCALES, bindings, screen_titles
 from console.link import Link, SimLink
 from console.messages import DaemonMessage, FrameArrived, LinkDown, LinkUp
@@ -262,61 +263,61 @@ class ConsoleApp(App[None]):
         self._add_event({"t_s": latest.get("t_s"), "wall_s": self.clock(), "kind": kind, "message": text})
 
     # --- commands -------------------------------------------------------------------------
-    async def send(self, name: str, /, **args: Any) -> dict[str, Any]:
+    async def send(self, name: str, /, **args: Any) -> Reply:
         """Send a command to the daemon (raises CommandError / ClientError)."""
         return await self.link.command(name, **args)
 
-    def command(
-        self, name: str, /, *, done: str | None = None, then: Callable[[dict[str, Any] | None], Any] | None = None, **args: Any
-    ) -> None:
+    def command(self, name: str, /, *, done: str | None = None, then: Then | None = None, **args: Any) -> None:
         """Send a command in the background; say what happened (``done``) or why it was refused;
         then call ``then`` with the reply (None when refused or not sent; it may be a coroutine)."""
-        self.run_worker(self._command(name, done, args, then), group=f"cmd-{name}", exit_on_error=False)
+        start(self, functools.partial(self._command, name, args, done=done, then=then), group=f"cmd-{name}", exclusive=False)
 
     async def try_command(
-        self, name: str, /, *, done: str | None = None, on_error: Callable[[str], Any] | None = None, **args: Any
-    ) -> dict[str, Any] | None:
+        self, name: str, /, *, done: str | None = None, on_error: Callable[[str], object] | None = None, **args: Any
+    ) -> Reply | None:
         """Send a command and wait: the reply, or None once the refusal is shown (``on_error`` hears it too)."""
-        return await self._command(name, done, args, None, on_error)
+        return await self._command(name, args, done=done, on_error=on_error)
 
     async def _command(
         self,
         name: str,
-        done: str | None,
         args: dict[str, Any],
-        then: Callable[[dict[str, Any] | None], Any] | None = None,
-        on_error: Callable[[str], Any] | None = None,
-    ) -> dict[str, Any] | None:
-        result = await self._send_reporting(name, done, args, on_error)
+        *,
+        done: str | None,
+        then: Then | None = None,
+        on_error: Callable[[str], object] | None = None,
+    ) -> Reply | None:
+        """Send, report (``done``, or the refusal in a notification and the log, also to
+        ``on_error``), then ``then`` with the reply."""
+        try:
+            result: Reply | None = await self.send(name, **args)
+        except ClientError as exc:
+            if isinstance(exc, CommandError):  # the daemon refused it
+                reason = exc.message
+                self.notify(reason, title=f"{name} refused ({exc.code})", severity="error", timeout=8)
+                self._log_local("error", f"{name} refused by the daemon ({exc.code}): {reason}")
+            else:  # no link, or it broke
+                reason = str(exc)
+                self.notify(reason, title=f"{name} not sent", severity="error")
+                self._log_local("error", f"{name} not sent: {reason}")
+            if on_error is not None:
+                on_error(reason)
+            result = None
+        else:
+            self._say_done(name, done, result)
         if then is not None:
             out = then(result)
             if inspect.isawaitable(out):
                 await out
         return result
 
-    async def _send_reporting(
-        self, name: str, done: str | None, args: dict[str, Any], on_error: Callable[[str], Any] | None
-    ) -> dict[str, Any] | None:
-        try:
-            result = await self.send(name, **args)
-        except CommandError as exc:
-            self.notify(exc.message, title=f"{name} refused ({exc.code})", severity="error", timeout=8)
-            self._log_local("error", f"{name} refused by the daemon ({exc.code}): {exc.message}")
-            if on_error is not None:
-                on_error(exc.message)
-            return None
-        except ClientError as exc:
-            self.notify(str(exc), title=f"{name} not sent", severity="error")
-            self._log_local("error", f"{name} not sent: {exc}")
-            if on_error is not None:
-                on_error(str(exc))
-            return None
+    def _say_done(self, name: str, done: str | None, result: Reply | None) -> None:
+        """``done`` as a notification, its ``{fields}`` from the reply."""
         if done:
             try:
                 self.notify(done.format(**result) if result else done)
             except (KeyError, IndexError, ValueError):  # a reply without the fields the message names
                 self.notify(f"{name}: done")
-        return result
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         key = KEY_BY_ACTION.get((action, tuple(parameters)))

@@ -24,8 +24,9 @@ from console.units import parse_number
 from console.widgets.envelope import CgEnvelope
 from console.workers import start
 from ftelab.client import ClientError, CommandError
+from sim_core.units import KG_PER_LB
 
-LB_PER_KG = 1.0 / 0.45359237  # exact by the definition of the pound (NIST SP 811)
+LB_PER_KG = 1.0 / KG_PER_LB
 PREVIEW_DELAY_S = 0.25
 """Wait this long after the last keystroke before asking the daemon for a preview."""
 

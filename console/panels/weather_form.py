@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from console.units import parse_number, parse_whole
+from console.units import DEG, FT, KT, parse_number, parse_whole
 from console.values import mapping, number
 from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, PA_PER_HPA, RAD_PER_DEG
 
@@ -30,9 +30,6 @@ POES = (0.2, 0.1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 THUNDERSTORMS = ("none", "light", "moderate", "severe")
 MAX_LAYERS = 13
 MAX_CLOUDS = 3
-KT_PER_MPS = 1.0 / MPS_PER_KT
-FT_PER_M = 1.0 / M_PER_FT
-DEG_PER_RAD = 1.0 / RAD_PER_DEG
 
 Row = tuple[str, str, str]
 
@@ -94,15 +91,15 @@ def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     fv = FormValues(vis_unit=vis_unit if vis_unit in VIS_UNITS else "km")
     s = mapping(w.get("surface"))
     if s:
-        fv.surface_from = fmt(number(s.get("from_rad"), 0.0) * DEG_PER_RAD, 1)
-        fv.surface_speed = fmt(number(s.get("speed_mps"), 0.0) * KT_PER_MPS, 2)
+        fv.surface_from = fmt(number(s.get("from_rad"), 0.0) * DEG, 1)
+        fv.surface_speed = fmt(number(s.get("speed_mps"), 0.0) * KT, 2)
     for x in w.get("layers") or []:
         x = mapping(x)
         fv.layers.append(
             (
-                fmt(number(x.get("alt_m"), 0.0) * FT_PER_M, 0),
-                fmt(number(x.get("from_rad"), 0.0) * DEG_PER_RAD, 1),
-                fmt(number(x.get("speed_mps"), 0.0) * KT_PER_MPS, 2),
+                fmt(number(x.get("alt_m"), 0.0) * FT, 0),
+                fmt(number(x.get("from_rad"), 0.0) * DEG, 1),
+                fmt(number(x.get("speed_mps"), 0.0) * KT, 2),
             )
         )
     t = mapping(w.get("turbulence"))
@@ -110,7 +107,7 @@ def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     fv.seed = str(int(number(t.get("seed"), 0.0)))
     if "w20_mps" in t or "poe" in t:
         fv.intensity = EXPLICIT
-        fv.w20 = fmt(number(t.get("w20_mps"), 0.0) * KT_PER_MPS, 2)
+        fv.w20 = fmt(number(t.get("w20_mps"), 0.0) * KT, 2)
         fv.poe = f"{number(t.get('poe'), 1e-3):g}"
     else:
         fv.intensity = str(t.get("intensity", "none"))
@@ -122,9 +119,7 @@ def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     fv.thunderstorm = str(int(number(w.get("thunderstorm"), 0.0)))
     for c in w.get("clouds") or []:
         c = mapping(c)
-        fv.clouds.append(
-            (fmt(number(c.get("base_m"), 0.0) * FT_PER_M, 0), fmt(number(c.get("tops_m"), 0.0) * FT_PER_M, 0), str(c.get("cover", "few")))
-        )
+        fv.clouds.append((fmt(number(c.get("base_m"), 0.0) * FT, 0), fmt(number(c.get("tops_m"), 0.0) * FT, 0), str(c.get("cover", "few"))))
     return fv
 
 
@@ -274,9 +269,7 @@ def summary(w: dict[str, Any] | None) -> str:
     parts = []
     s = mapping(w.get("surface"))
     if s:
-        parts.append(
-            f"sfc {fmt(number(s.get('from_rad'), 0.0) * DEG_PER_RAD, 0)}°/{fmt(number(s.get('speed_mps'), 0.0) * KT_PER_MPS, 0)} kt"
-        )
+        parts.append(f"sfc {fmt(number(s.get('from_rad'), 0.0) * DEG, 0)}°/{fmt(number(s.get('speed_mps'), 0.0) * KT, 0)} kt")
     layers = w.get("layers") or []
     if layers:
         parts.append(f"{len(layers)} wind layer{'s' if len(layers) != 1 else ''}")
@@ -286,7 +279,7 @@ def summary(w: dict[str, Any] | None) -> str:
     if t.get("intensity", "none") != "none":
         parts.append(f"{t['intensity']} turbulence")
     elif "w20_mps" in t:
-        parts.append(f"turbulence W20 {fmt(number(t.get('w20_mps'), 0.0) * KT_PER_MPS, 0)} kt")
+        parts.append(f"turbulence W20 {fmt(number(t.get('w20_mps'), 0.0) * KT, 0)} kt")
     parts.append(f"ISA{number(w.get('isa_dev_k'), 0.0):+g}")
     parts.append(f"QNH {fmt(number(w.get('qnh_pa'), 101325.0) / PA_PER_HPA, 1)}")
     parts.append(f"vis {fmt(number(w.get('visibility_m'), 40000.0) / 1000.0, 1)} km")

@@ -39,6 +39,18 @@ def daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped
     d.stop()
 
 
+@pytest.fixture(autouse=True)
+def initial_condition(request: pytest.FixtureRequest) -> None:
+    """Each test on the module's shared daemon flies from the scenario's initial condition: the
+    loading test moves the CG aft of its limit, and the F-16 it leaves departs, dives and at last
+    stops the simulation under the tests that follow."""
+    if "daemon" in request.fixturenames:
+        with Client.connect(request.getfixturevalue("daemon").socket, role="instructor", client="test-oracle") as c:
+            c.command("reset")
+            if c.command("status")["state"] == "frozen":
+                c.command("run")
+
+
 def status(d: DaemonProcess) -> dict[str, Any]:
     with Client.connect(d.socket, client="test-oracle") as c:
         return c.command("status")

@@ -183,3 +183,16 @@ def test_every_screen_key_has_its_action_on_each_of_its_screens() -> None:
             name = k.action.removeprefix("panel('").removesuffix("')")
             for screen in k.screens:
                 assert callable(getattr(panels[screen], f"action_{name}", None)), (k.key, screen)
+
+
+def test_every_text_of_the_environment_form_is_one_field() -> None:
+    """Oracle: the form's contract (weather_form.FormValues: every text and choice of the form):
+    each text or choice of FormValues is read from and filled into exactly one widget, and the
+    widget ids are unique."""
+    import dataclasses
+
+    from console.panels.environment import INPUTS, SELECTS
+
+    texts = {f.name for f in dataclasses.fields(wf.FormValues) if f.type in ("str", str)}
+    mapped = [*INPUTS.values(), *SELECTS.values()]
+    assert sorted(mapped) == sorted(texts) and len(set(INPUTS) | set(SELECTS)) == len(INPUTS) + len(SELECTS)

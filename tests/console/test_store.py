@@ -106,3 +106,56 @@ def test_commands_the_source_cannot_run_are_unavailable() -> None:
     assert not st.command_available("nonexistent")
     st.set_catalogue({"commands": [{"name": "freeze", "needs": "step"}]}, "instructor")
     assert st.command_available("freeze")
+
+
+def test_events_stay_in_wall_clock_order() -> None:
+    """Oracle: the store's contract (the Events screen shows the log in time order): an event older
+    than the newest (an alarm the daemon sends again on connect) goes in its place and says so;
+    one without a wall-clock time counts as the newest; a full log drops its oldest."""
+    st = Store()
+    assert st.add_event({"wall_s": 10.0, "message": "a"}) and st.add_event({"wall_s": 30.0, "message": "c"})
+    assert st.add_event({"wall_s": 20.0, "message": "b"}) is False
+    assert st.add_event({"message": "no time"}) is True
+    assert [e["message"] for e in st.events] == ["a", "b", "c", "no time"]
+    assert st.add_event({"wall_s": 40.0, "message": "d"}) is True
+    assert [e["message"] for e in st.events][-1] == "d"
+
+    full = Store()
+    full.events = type(st.events)(({"wall_s": float(k), "message": str(k)} for k in range(3)), maxlen=3)
+    assert full.add_event({"wall_s": 1.5, "message": "1.5"}) is False
+    assert [e["message"] for e in full.events] == ["1", "1.5", "2"]
+
+
+def test_the_readers_of_the_daemons_numbers() -> None:
+    """Oracle: console/values.py's contract: a real number is a float (NaN and infinities pass
+    through ``number``), anything else (bools, strings, None) is not a number; ``finite`` keeps only
+    finite floats and reads -0.0 as 0.0."""
+    from console.values import finite, items, mapping, number, section
+
+    assert number(3) == 3.0 and isinstance(number(3), float) and number(math.inf) == math.inf
+    for bad in (True, "1.5", None, [1.0]):
+        assert math.isnan(number(bad)) and number(bad, 7.0) == 7.0 and finite(bad) is None
+    assert math.isnan(number(math.nan, 7.0))  # a NaN is a number: the default is for what is not one
+    assert finite(math.nan) is None and finite(-math.inf) is None and finite(2) == 2.0
+    assert str(finite(-0.0)) == "0.0"
+    assert mapping([1]) == {} and mapping({"a": 1}) == {"a": 1}
+    cat = {"limits": {"cg_envelope": {"mass_kg": [1.0, 2.0]}}, "engines": "two"}
+    assert items(section(cat, "limits", "cg_envelope"), "mass_kg") == [1.0, 2.0]
+    assert section(cat, "limits", "nothing") == {} and items(cat, "engines") == []
+
+
+def test_typed_numbers_are_parsed_or_refused_by_name() -> None:
+    """Oracle: the forms' contract (docs/console.md: a bad value is refused with a message naming
+    the field, and nothing is sent): finite numbers only; a whole number may be written 7 or 7.0."""
+    from console.units import parse_number, parse_whole
+
+    assert parse_number(" 12.5 ", "QNH") == 12.5 and parse_whole("7.0", "seed") == 7 and parse_whole(" 3 ", "seed") == 3
+    with pytest.raises(ValueError, match=r"^QNH: 'abc' is not a number$"):
+        parse_number("abc", "QNH")
+    with pytest.raises(ValueError, match=r"^Pilot: 'x' is not a mass in kg$"):
+        parse_number("x", "Pilot", expected="a mass in kg")
+    with pytest.raises(ValueError, match="must be finite"):
+        parse_number("inf", "CG")
+    for bad in ("7.5", "seven"):
+        with pytest.raises(ValueError, match="seed: .* is not a whole number"):
+            parse_whole(bad, "seed")
