@@ -191,7 +191,7 @@ def test_every_text_of_the_environment_form_is_one_field() -> None:
     widget ids are unique."""
     import dataclasses
 
-    from console.panels.environment import INPUTS, SELECTS
+    from console.panels.environment_form import INPUTS, SELECTS
 
     texts = {f.name for f in dataclasses.fields(wf.FormValues) if f.type in ("str", str)}
     mapped = [*INPUTS.values(), *SELECTS.values()]
