@@ -64,7 +64,7 @@ class ConsoleApp(App[None]):
         self.requested_role = "observer" if observer else "instructor"
         self.link: Link = link or SimLink(socket_path, role=self.requested_role, post=self.post_message)
         self._link_was_up = False
-        self._catalogue_key: tuple[Any, ...] | None = None
+        self._catalogue_key: tuple[object, ...] | None = None
         self._reported: set[str] = set()
         self.clock = time.time
         """Wall clock for the console's own events (link changes)."""
@@ -206,7 +206,7 @@ class ConsoleApp(App[None]):
         if self.store.catalogue.get("weather"):
             self.environment_panel.refresh_from_daemon()
 
-    def _merge_backlog(self, events: list[Any]) -> None:
+    def _merge_backlog(self, events: list[object]) -> None:
         """Add the daemon's recent events the console has not seen (it was not connected, or they
         came before the subscription) and show the whole log in time order again."""
         seen = {_event_key(e) for e in self.store.events}
@@ -460,7 +460,7 @@ class ConsoleApp(App[None]):
             yield SystemCommand(f"{k.label} [{k.display or k.key}]", text, functools.partial(self.run_action, k.action))
 
 
-def _event_key(e: dict[str, Any]) -> tuple[Any, ...]:
+def _event_key(e: dict[str, Any]) -> tuple[object, ...]:
     return (e.get("wall_s"), e.get("kind"), e.get("message"))
 
 
