@@ -9,8 +9,7 @@ confirmation here.
 from __future__ import annotations
 
 import functools
-import math
-from typing import Any, Awaitable, Callable
+from typing import Any
 
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
@@ -19,15 +18,17 @@ from textual.validation import Number
 from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
+from console.host import Console
 from console.store import Store
+from console.units import parse_number
 from console.widgets.envelope import CgEnvelope
+from console.workers import start
 from ftelab.client import ClientError, CommandError
+from sim_core.units import KG_PER_LB
 
-LB_PER_KG = 1.0 / 0.45359237  # exact by the definition of the pound (NIST SP 811)
+LB_PER_KG = 1.0 / KG_PER_LB
 PREVIEW_DELAY_S = 0.25
 """Wait this long after the last keystroke before asking the daemon for a preview."""
-
-Send = Callable[..., Awaitable[dict[str, Any]]]
 
 
 class LoadingPanel(Horizontal):
@@ -46,10 +47,10 @@ class LoadingPanel(Horizontal):
     LoadingPanel .buttons Button { margin-right: 1; }
     """
 
-    def __init__(self, store: Store, send: Send, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
+    def __init__(self, store: Store, console: Console, *, id: str | None = None) -> None:
+        super().__init__(id=id)
         self.store = store
-        self.send = send
+        self.console = console
         self._preview_timer: Timer | None = None
         self.last_preview: dict[str, Any] | None = None
 
@@ -108,24 +109,17 @@ class LoadingPanel(Horizontal):
         for prefix, key, items in (("payload", "payload_kg", cat.get("stations", [])), ("fuel", "fuel_kg", cat.get("tanks", []))):
             masses = {}
             for i, item in enumerate(items):
-                text = self.query_one(f"#{prefix}-{i}", Input).value.strip()
-                try:
-                    kg = float(text)
-                except ValueError:
-                    raise ValueError(f"{item['name']}: {text!r} is not a mass in kg") from None
+                kg = parse_number(self.query_one(f"#{prefix}-{i}", Input).value, item["name"], expected="a mass in kg")
                 limit = item.get("max_kg", item.get("capacity_kg"))
-                if not (math.isfinite(kg) and 0.0 <= kg <= limit):
+                if not 0.0 <= kg <= limit:
                     raise ValueError(f"{item['name']}: {kg:g} kg is outside 0..{limit:g} kg")
                 masses[item["name"]] = kg
             if masses:
                 args[key] = masses
         cg = self.query_one("#cg", Input).value.strip()
         if cg:
-            try:
-                frac = float(cg) / 100.0
-            except ValueError:
-                raise ValueError(f"CG: {cg!r} is not a % MAC value") from None
-            if not (math.isfinite(frac) and -1.0 <= frac <= 2.0):
+            frac = parse_number(cg, "CG", expected="a % MAC value") / 100.0
+            if not -1.0 <= frac <= 2.0:
                 raise ValueError(f"CG: {cg} % MAC is outside -100..200")
             args["cg_x_mac"] = frac
         return args
@@ -145,41 +139,19 @@ class LoadingPanel(Horizontal):
             self.action_refill()
 
     def preview(self) -> None:
-        self.run_worker(self._preview, group="loading-preview", exclusive=True, exit_on_error=False)
+        start(self, self._preview, group="loading-preview")
 
     async def _preview(self) -> None:
-        try:
-            args = self.arguments()
-        except ValueError as exc:
-            self._problem(str(exc))
-            return
-        try:
-            result = await self.send("loading", preview=True, **args)
-        except (CommandError, ClientError) as exc:
-            self._problem(str(exc))
-            return
-        self._show(result, applied=False)
+        result = await self._send(preview=True)
+        if result is not None:
+            self._show(result, applied=False)
 
     def action_apply(self) -> None:
-        self.run_worker(self._apply, group="loading-apply", exclusive=True, exit_on_error=False)
+        start(self, self._apply, group="loading-apply")
 
     async def _apply(self, confirm: bool = False) -> None:
-        try:
-            args = self.arguments()
-        except ValueError as exc:
-            self._problem(str(exc))
-            return
-        try:
-            result = await self.send("loading", confirm=confirm, **args)
-        except CommandError as exc:
-            if exc.code == "out_of_limits" and not confirm:
-                text = f"{exc.message}\n\nApply this loading although it is outside the profile's limits?"
-                self.app.push_screen(ConfirmDialog("Loading outside the limits", text, yes="Apply anyway", danger=True), self._confirmed)
-            else:
-                self._problem(str(exc))
-            return
-        except ClientError as exc:
-            self._problem(str(exc))
+        result = await self._send(confirm=confirm)
+        if result is None:
             return
         self._show(result, applied=True)
         self.app.notify(
@@ -187,18 +159,36 @@ class LoadingPanel(Horizontal):
             severity="warning" if result.get("violations") else "information",
         )
 
+    async def _send(self, *, preview: bool = False, confirm: bool = False) -> dict[str, Any] | None:
+        """The form as a ``loading`` command (a preview, or an apply with or without the FTE's
+        confirmation): the daemon's reply, or None once the problem is shown (a bad field, a
+        refusal, no link).  An apply refused as out of the limits asks for the confirmation."""
+        flags = {"preview": True} if preview else {"confirm": confirm}
+        try:
+            args = self.arguments()
+            return await self.console.send("loading", **flags, **args)
+        except CommandError as exc:
+            if exc.code == "out_of_limits" and not (preview or confirm):
+                text = f"{exc.message}\n\nApply this loading although it is outside the profile's limits?"
+                self.app.push_screen(ConfirmDialog("Loading outside the limits", text, yes="Apply anyway", danger=True), self._confirmed)
+            else:
+                self._problem(str(exc))
+        except (ValueError, ClientError) as exc:
+            self._problem(str(exc))
+        return None
+
     def _confirmed(self, yes: bool | None) -> None:
         if yes:
-            self.run_worker(functools.partial(self._apply, confirm=True), group="loading-apply", exclusive=True, exit_on_error=False)
+            start(self, functools.partial(self._apply, confirm=True), group="loading-apply")
 
     def action_refill(self) -> None:
-        self.run_worker(self._refill, group="loading-refill", exclusive=True, exit_on_error=False)
+        start(self, self._refill, group="loading-refill")
 
     action_revert = action_refill
 
     async def _refill(self) -> None:
         try:
-            status = await self.send("status")
+            status = await self.console.send("status")
         except (CommandError, ClientError) as exc:
             self._problem(str(exc))
             return

@@ -11,8 +11,9 @@ from rich.text import Text
 
 from console.braille import Canvas
 from console.store import Store
+from console.values import Signals, finite, items, section
 from console.widgets.canvas_widget import CanvasWidget
-from console.widgets.drawing import NA, TITLE, items, num, section
+from console.widgets.drawing import NA, TITLE
 
 EDGE = "bold white"
 MAX_MASS = "red"
@@ -43,14 +44,10 @@ def envelope_of(catalogue: Mapping[str, Any]) -> Envelope | None:
     masses, fwd, aft = items(env, "mass_kg"), items(env, "forward_mac"), items(env, "aft_mac")
     if not masses or len(fwd) != len(masses) or len(aft) != len(masses):
         return None
-
-    def opt(v: Any) -> float | None:
-        return num({"v": v}, "v")
-
-    ms = tuple(opt(m) for m in masses)
+    ms = tuple(finite(m) for m in masses)
     if any(m is None for m in ms):
         return None
-    return Envelope(tuple(float(m) for m in ms if m is not None), tuple(opt(v) for v in fwd), tuple(opt(v) for v in aft))
+    return Envelope(tuple(m for m in ms if m is not None), tuple(finite(v) for v in fwd), tuple(finite(v) for v in aft))
 
 
 def limits_at(env: Envelope, mass_kg: float) -> tuple[float | None, float | None] | None:
@@ -95,15 +92,13 @@ def _range(vals: Sequence[float], pad_frac: float, min_span: float) -> tuple[flo
     return mid - span * (0.5 + pad_frac), mid + span * (0.5 + pad_frac)
 
 
-def envelope_canvas(
-    values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None
-) -> Canvas:
+def envelope_canvas(values: Signals, catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Canvas:
     """The chart of ``width`` x ``height`` cells (x: CG % MAC increasing to the right, y: mass kg up)."""
     c = Canvas(width, height)
     c.text(0, 0, "CG ENVELOPE  mass kg vs CG % MAC"[:width], TITLE)
     env = envelope_of(catalogue)
-    max_mass = num(section(catalogue, "limits"), "max_mass_kg")
-    mass, cg = num(values, "mass_kg"), num(values, "cg_x_mac")
+    max_mass = finite(section(catalogue, "limits").get("max_mass_kg"))
+    mass, cg = finite(values.get("mass_kg")), finite(values.get("cg_x_mac"))
     now_in = inside_envelope(env, mass, cg)
     legend = [f"{NOW_MARK} now {_txt(mass, cg)}" + ("" if now_in is None else ("  inside" if now_in else "  OUTSIDE"))]
     if preview is not None:
@@ -171,7 +166,7 @@ def _txt(mass: float | None, cg: float | None) -> str:
     return f"{ms}  {cs}"
 
 
-def draw_envelope(values: Mapping[str, Any], catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Text:
+def draw_envelope(values: Signals, catalogue: Mapping[str, Any], width: int, height: int, preview: Preview | None = None) -> Text:
     """The chart as rich Text of exactly ``height`` lines of ``width`` cells."""
     return envelope_canvas(values, catalogue, width, height, preview).render()
 
@@ -179,13 +174,13 @@ def draw_envelope(values: Mapping[str, Any], catalogue: Mapping[str, Any], width
 class CgEnvelope(CanvasWidget):
     """The CG envelope chart with the present loading and an optional preview."""
 
-    def __init__(self, store: Store, **kw: Any) -> None:
-        super().__init__(store, **kw)
+    def __init__(self, store: Store, *, id: str | None = None) -> None:
+        super().__init__(store, id=id)
         self.preview: Preview | None = None
 
     def set_preview(self, mass_kg: float | None, cg_x_mac: float | None, ok: bool) -> None:
         """Show (or, with both None, clear) a loading being prepared: green if ``ok``, red if not."""
-        m, c = num({"v": mass_kg}, "v"), num({"v": cg_x_mac}, "v")
+        m, c = finite(mass_kg), finite(cg_x_mac)
         self.preview = None if m is None and c is None else Preview(m, c, bool(ok))
         self.refresh()
 
