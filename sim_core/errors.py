@@ -6,7 +6,7 @@ catch one type and show its message; the message always names what was wrong.
 
 from __future__ import annotations
 
-from typing import Any
+import numpy as np
 
 
 class SimError(Exception):
@@ -28,19 +28,21 @@ class LoadingError(SimError):
 class TrimError(SimError):
     """The trim solver found no equilibrium; the message says why (bound hit, residuals)."""
 
-    def __init__(self, message: str, *, result: Any = None) -> None:
+    def __init__(self, message: str, *, result: object = None) -> None:
         super().__init__(message)
         self.result = result
-        """The solver's result object (``scipy.optimize.OptimizeResult``), for diagnosis."""
+        """The solver's result object (``scipy.optimize.OptimizeResult``, which scipy does not type),
+        for diagnosis; None when the trim stopped before solving."""
 
 
 class DivergenceError(SimError):
     """The state became non-finite or physically absurd; the message names the time and state."""
 
-    def __init__(self, message: str, *, rows: Any = None) -> None:
+    def __init__(self, message: str, *, rows: np.ndarray | None = None) -> None:
         super().__init__(message)
-        self.rows = rows
-        """The signal rows recorded before the stop (so a run loses nothing)."""
+        self.rows: np.ndarray = rows if rows is not None else np.zeros((0, 0))
+        """The signal rows recorded before the stop, one per row (so a run loses nothing; empty when
+        none were)."""
 
 
 class AltitudeError(SimError, ValueError):

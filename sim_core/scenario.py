@@ -10,22 +10,40 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 
 from sim_core.dynamics.state import AttitudeMode
-from sim_core.environment.vector import Environment
-from sim_core.errors import ScenarioError
-from sim_core.tomlread import Reader, load_toml
+from sim_core.environment.vector import GRAVITY_MODELS, ISA_DEV_RANGE_K, MAX_ORIGIN_LAT_DEG, Environment
+from sim_core.environment.weather import WeatherSpec, weather_from_mapping
+from sim_core.errors import ScenarioError, WeatherError
+from sim_core.tomlread import Kind, Reader, load_toml
 from sim_core.units import KG_PER_LB
 
 Integrator = Literal["rk4", "adaptive"]
 InputShape = Literal["step", "pulse", "doublet", "3211", "ramp"]
-SHAPES: tuple[str, ...] = ("step", "pulse", "doublet", "3211", "ramp")
+ATTITUDES: tuple[AttitudeMode, ...] = ("euler", "quaternion")
+INTEGRATORS: tuple[Integrator, ...] = ("rk4", "adaptive")
+SHAPES: tuple[InputShape, ...] = ("step", "pulse", "doublet", "3211", "ramp")
 SURFACE_CONTROLS = ("elevator", "aileron", "rudder", "flap")
 UNIT_CONTROLS = ("throttle", "stick_pitch", "stick_roll", "pedal")
 CONTROLS = SURFACE_CONTROLS + UNIT_CONTROLS
+TRIM_TARGETS: dict[str, Kind] = {"gamma": "angle", "turn_rate": "angular_rate", "bank": "angle"}
+"""``[initial]`` keys the trim aims for (refused with ``trim = false``)."""
+FREE_STATE: dict[str, Kind] = {
+    "roll": "angle",
+    "pitch": "angle",
+    "alpha": "angle",
+    "beta": "angle",
+    "velocity_body": "speed",
+    "rates": "angular_rate",
+    "throttle": "dimensionless",
+    "elevator": "angle",
+    "aileron": "angle",
+    "rudder": "angle",
+}
+"""``[initial]`` keys of a state given without trim (refused with ``trim = true``: the trim solves them)."""
 
 
 @dataclass(frozen=True)
@@ -112,84 +130,93 @@ class Scenario:
     attitude: AttitudeMode = "euler"
     integrator: Integrator = "rk4"
     dt_s: float | None = None
-    weather: Any = None
-    """A :class:`~sim_core.environment.weather.WeatherSpec` (the ``[weather]`` table), or None for the
-    ``[environment]`` wind alone."""
-    failures: tuple[tuple[dict[str, Any], str], ...] = ()
+    weather: WeatherSpec | None = None
+    """The ``[weather]`` table, or None for the ``[environment]`` wind alone."""
+    failures: tuple[tuple[dict[str, object], str], ...] = ()
     """The ``[[failures]]`` entries as given, with their key path; they are checked against the
     aircraft's failure catalogue when a simulation starts (:mod:`sim_core.failures.catalogue`)."""
+
+
+class _Meta(NamedTuple):
+    """The ``[scenario]`` table."""
+
+    name: str
+    description: str
+    attitude: AttitudeMode
+    integrator: Integrator
+    dt_s: float | None
+
+
+def _meta(r: Reader | None, default_name: str) -> _Meta:
+    if r is None:
+        return _Meta(default_name, "", ATTITUDES[0], INTEGRATORS[0], None)
+    m = _Meta(
+        r.str("name", default_name),
+        r.str("description", ""),
+        r.choice("attitude", ATTITUDES, ATTITUDES[0]),
+        r.choice("integrator", INTEGRATORS, INTEGRATORS[0]),
+        r.optional_quantity("dt", "time", lo=1e-6),
+    )
+    r.done()
+    return m
 
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
     top = Reader(load_toml(path, ScenarioError), "", str(path), ScenarioError)
-    meta = top.table("scenario", required=False)
-    name, description, attitude, integrator, dt = path.stem, "", "euler", "rk4", None
-    if meta is not None:
-        name = meta.str("name", name)
-        description = meta.str("description", "")
-        attitude = meta.str("attitude", "euler", choices=("euler", "quaternion"))
-        integrator = meta.str("integrator", "rk4", choices=("rk4", "adaptive"))
-        dt = meta.quantity("dt", "time", None, lo=1e-6) if meta.unit_key("dt", "time", required=False) else None
-        meta.done()
-    ic_r = top.table("initial", required=False)
-    initial = _initial(ic_r) if ic_r is not None else InitialCondition()
-    env_r = top.table("environment", required=False)
-    environment = _environment(env_r) if env_r is not None else Environment()
-    ld_r = top.table("loading", required=False)
-    loading = _loading(ld_r) if ld_r is not None else Loading()
+    meta = _meta(top.table("scenario", required=False), path.stem)
+    initial = top.read_optional("initial", _initial, InitialCondition())
+    environment = top.read_optional("environment", _environment, Environment())
+    loading = top.read_optional("loading", _loading, Loading())
     inputs = tuple(_input(r) for r in top.tables("inputs"))
     weather = None
     if top.has("weather"):
-        from sim_core.environment.weather import weather_from_mapping
-        from sim_core.errors import WeatherError
-
         try:
             weather = weather_from_mapping(top.raw("weather"), f"{path}: weather")
         except WeatherError as exc:
             raise ScenarioError(str(exc)) from None
-        if env_r is not None and (environment.wind_ned_mps != (0.0, 0.0, 0.0) or environment.isa_dev_k != 0.0):
+        if environment.wind_ned_mps != (0.0, 0.0, 0.0) or environment.isa_dev_k != 0.0:
             top.fail("give the wind and the ISA deviation in [weather] or in [environment], not both", "weather")
     raw_failures = top.raw("failures", [])
     if not isinstance(raw_failures, list) or not all(isinstance(f, dict) for f in raw_failures):
         top.fail("must be an array of tables ([[failures]])", "failures")
-    failures = tuple((dict(f), f"failures[{i}]") for i, f in enumerate(raw_failures))
     top.done()
     return Scenario(
-        name=name,
-        description=description,
+        name=meta.name,
+        description=meta.description,
         path=str(path),
         initial=initial,
         environment=environment,
         loading=loading,
         inputs=inputs,
-        attitude=attitude,  # type: ignore[arg-type]
-        integrator=integrator,  # type: ignore[arg-type]
-        dt_s=dt,
+        attitude=meta.attitude,
+        integrator=meta.integrator,
+        dt_s=meta.dt_s,
         weather=weather,
-        failures=failures,
+        failures=tuple((dict(f), f"failures[{i}]") for i, f in enumerate(raw_failures)),
     )
 
 
-def _opt(r: Reader, base: str, kind: str) -> float | None:
-    return r.quantity(base, kind) if r.unit_key(base, kind, required=False) else None
+def _triple(v: np.ndarray) -> tuple[float, float, float]:
+    """A 3-vector as a tuple of floats."""
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 def _initial(r: Reader) -> InitialCondition:
     trim = r.bool("trim", True)
     rates = r.vector("rates", "angular_rate", (0.0, 0.0, 0.0))
-    vel = r.vector("velocity_body", "speed", None) if r.unit_key("velocity_body", "speed", required=False) else None
-    turn = _opt(r, "turn_rate", "angular_rate")
-    bank = _opt(r, "bank", "angle")
+    vel = r.optional_vector("velocity_body", "speed")
+    turn = r.optional_quantity("turn_rate", "angular_rate")
+    bank = r.optional_quantity("bank", "angle")
     if turn is not None and bank is not None:
         r.fail("give turn_rate or bank, not both")
-    alt = _opt(r, "alt", "length")
+    alt = r.optional_quantity("alt", "length")
     if alt is not None and not -5000.0 <= alt <= 86000.0:
-        r.fail(f"altitude {alt:.1f} m is outside the 1976 atmosphere's -5..86 km range", next(k for k in r.keys() if k.startswith("alt_")))
-    tas = _opt(r, "tas", "speed")
+        r.fail(f"altitude {alt:.1f} m is outside the 1976 atmosphere's -5..86 km range", r.unit_key("alt", "length")[0])
+    tas = r.optional_quantity("tas", "speed")
     if tas is not None and tas < 0.0:
-        r.fail(f"true airspeed must not be negative, got {tas:g} m/s", next(k for k in r.keys() if k.startswith("tas_")))
+        r.fail(f"true airspeed must not be negative, got {tas:g} m/s", r.unit_key("tas", "speed")[0])
     ic = InitialCondition(
         trim=trim,
         alt_m=alt,
@@ -205,56 +232,46 @@ def _initial(r: Reader) -> InitialCondition:
         pitch_rad=r.quantity("pitch", "angle", 0.0),
         alpha_rad=r.quantity("alpha", "angle", 0.0),
         beta_rad=r.quantity("beta", "angle", 0.0),
-        velocity_body_mps=tuple(vel) if vel is not None else None,  # type: ignore[arg-type]
-        rates_radps=tuple(rates),  # type: ignore[arg-type]
+        velocity_body_mps=_triple(vel) if vel is not None else None,
+        rates_radps=_triple(rates),
         throttle=r.number("throttle", 0.0, lo=0.0, hi=1.0),
         elevator_rad=r.quantity("elevator", "angle", 0.0),
         aileron_rad=r.quantity("aileron", "angle", 0.0),
         rudder_rad=r.quantity("rudder", "angle", 0.0),
     )
     if trim:
-        for key in ("roll", "pitch", "alpha", "beta", "velocity_body", "rates", "throttle", "elevator", "aileron", "rudder"):
-            if any(k == key or k.startswith(key + "_") for k in r.keys()):
+        for key, kind in FREE_STATE.items():
+            if r.given(key, kind):
                 r.fail(f"{key} is solved by the trim; set trim = false to give it yourself")
     else:
-        for key in ("gamma", "turn_rate", "bank"):
-            if any(k.startswith(key + "_") for k in r.keys()):
+        for key, kind in TRIM_TARGETS.items():
+            if r.given(key, kind):
                 r.fail(f"{key} is a trim target; it has no meaning with trim = false (give roll, pitch and rates instead)")
     r.done()
     return ic
 
 
 def _environment(r: Reader) -> Environment:
-    gravity = r.str("gravity", "constant", choices=("constant", "inverse_square"))
-    kwargs: dict[str, float] = {}
+    base = Environment()
+    gravity = r.choice("gravity", GRAVITY_MODELS, base.gravity)
+    g0, mu, radius = base.g0_mps2, base.mu_m3ps2, base.radius_m
     if gravity == "constant":
-        for key in ("mu", "radius"):
-            if r.unit_key(key, "gravitational_parameter" if key == "mu" else "length", required=False):
+        inverse_square: dict[str, Kind] = {"mu": "gravitational_parameter", "radius": "length"}
+        for key, kind in inverse_square.items():
+            if r.given(key, kind):
                 r.fail(f"{key} applies to gravity = 'inverse_square' only")
-        g0 = _opt(r, "g0", "acceleration")
-        if g0 is not None:
-            if not g0 > 0.0:
-                r.fail(f"g0 must be positive, got {g0:g} m/s^2")
-            kwargs["g0_mps2"] = g0
+        g0 = _positive(r, "g0", "acceleration", default=g0, unit=" m/s^2")
     else:
-        if r.unit_key("g0", "acceleration", required=False):
+        if r.given("g0", "acceleration"):
             r.fail("g0 applies to gravity = 'constant' only (inverse-square gravity uses mu and radius)")
-        mu = _opt(r, "mu", "gravitational_parameter")
-        radius = _opt(r, "radius", "length")
-        for name, v in (("mu", mu), ("radius", radius)):
-            if v is not None and not v > 0.0:
-                r.fail(f"{name} must be positive, got {v:g}")
-        if mu is not None:
-            kwargs["mu_m3ps2"] = mu
-        if radius is not None:
-            kwargs["radius_m"] = radius
-    wind = (0.0, 0.0, 0.0)
-    has_from = r.unit_key("wind_from", "angle", required=False) is not None
-    has_speed = r.unit_key("wind_speed", "speed", required=False) is not None
-    if r.unit_key("wind_ned", "speed", required=False):
+        mu = _positive(r, "mu", "gravitational_parameter", default=mu)
+        radius = _positive(r, "radius", "length", default=radius)
+    wind = base.wind_ned_mps
+    has_from, has_speed = r.given("wind_from", "angle"), r.given("wind_speed", "speed")
+    if r.given("wind_ned", "speed"):
         if has_from or has_speed:
             r.fail("give wind_ned or wind_from/wind_speed, not both")
-        wind = tuple(r.vector("wind_ned", "speed"))  # type: ignore[assignment]
+        wind = _triple(r.vector("wind_ned", "speed"))
     elif has_from or has_speed:
         if not (has_from and has_speed):
             r.fail("a wind needs both wind_from (where it blows from) and wind_speed")
@@ -263,24 +280,32 @@ def _environment(r: Reader) -> Environment:
         # meteorological: wind *from* wfrom, so the air moves towards wfrom + 180 deg
         wind = (-speed * math.cos(wfrom), -speed * math.sin(wfrom), 0.0)
     env = Environment(
-        wind_ned_mps=wind,  # type: ignore[arg-type]
-        isa_dev_k=r.quantity("isa_dev", "temperature_delta", 0.0, lo=-100.0, hi=100.0),
-        gravity=gravity,  # type: ignore[arg-type]
+        wind_ned_mps=wind,
+        isa_dev_k=r.quantity("isa_dev", "temperature_delta", 0.0, lo=ISA_DEV_RANGE_K[0], hi=ISA_DEV_RANGE_K[1]),
+        gravity=gravity,
+        g0_mps2=g0,
+        mu_m3ps2=mu,
+        radius_m=radius,
         terrain_m=r.quantity("terrain", "length", 0.0),
-        origin_lat_rad=math.radians(r.number("origin_lat_deg", 0.0, lo=-89.0, hi=89.0)),
+        origin_lat_rad=math.radians(r.number("origin_lat_deg", 0.0, lo=-MAX_ORIGIN_LAT_DEG, hi=MAX_ORIGIN_LAT_DEG)),
         origin_lon_rad=math.radians(r.number("origin_lon_deg", 0.0, lo=-180.0, hi=180.0)),
-        **kwargs,  # type: ignore[arg-type]
     )
     r.done()
     return env
 
 
-def _masses(r: Reader | None) -> dict[str, float]:
-    if r is None:
-        return {}
-    out = {}
-    for name in r.keys():
-        out[name] = r.number(name, lo=0.0)
+def _positive(r: Reader, base: str, kind: Kind, *, default: float, unit: str = "") -> float:
+    """An optional quantity that must be positive (``default`` when it is not given)."""
+    v = r.optional_quantity(base, kind)
+    if v is None:
+        return default
+    if not v > 0.0:
+        r.fail(f"{base} must be positive, got {v:g}{unit}")
+    return v
+
+
+def _masses(r: Reader) -> dict[str, float]:
+    out = {name: r.number(name, lo=0.0) for name in r.keys()}
     r.done()
     return out
 
@@ -306,14 +331,14 @@ def _loading(r: Reader) -> Loading:
 
 def _input(r: Reader) -> ScriptedInput:
     control = r.str("control", choices=CONTROLS)
-    shape = r.str("shape", choices=SHAPES)
+    shape = r.choice("shape", SHAPES)
     if control in SURFACE_CONTROLS:
         amplitude = r.quantity("amplitude", "angle")
     else:
         amplitude = r.number("amplitude", lo=-2.0, hi=2.0)
     si = ScriptedInput(
         control=control,
-        shape=shape,  # type: ignore[arg-type]
+        shape=shape,
         start_s=r.quantity("start", "time", lo=0.0),
         amplitude=amplitude,
         width_s=r.quantity("width", "time", 1.0, lo=1e-6),

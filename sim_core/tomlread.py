@@ -1,20 +1,47 @@
 """A strict reader over parsed TOML: every key is accounted for, every value checked, every error
 names the file and the key path.  Keys carry their unit as a suffix (``span_ft``, ``alpha_deg``);
-the reader converts to SI and accepts exactly one spelling of each quantity."""
+the reader converts to SI and accepts exactly one spelling of each quantity.
+
+Values read from a file are of unknown type until checked, so the reader holds them as ``object``
+and every accessor narrows with ``isinstance`` (or fails naming the key)."""
 
 from __future__ import annotations
 
+import builtins
+import enum
 import math
 import tomllib
 from pathlib import Path
-from typing import Any, Callable, Iterator, Sequence
+from typing import Callable, Final, Iterator, Literal, NoReturn, Sequence, TypeVar, overload
 
 import numpy as np
 
 from sim_core import units as un
 from sim_core.errors import SimError
 
-UNITS: dict[str, dict[str, float]] = {
+Kind = Literal[
+    "length",
+    "area",
+    "mass",
+    "inertia",
+    "angle",
+    "angular_rate",
+    "speed",
+    "force",
+    "time",
+    "temperature_delta",
+    "angular_momentum",
+    "mass_flow",
+    "tsfc",
+    "gravitational_parameter",
+    "acceleration",
+    "pressure",
+    "distance",
+    "dimensionless",
+]
+"""A quantity kind: which unit suffixes a key may carry."""
+
+UNITS: dict[Kind, dict[str, float]] = {
     "length": {"m": 1.0, "ft": un.M_PER_FT, "in": un.M_PER_IN},
     "area": {"m2": 1.0, "ft2": un.M_PER_FT**2},
     "mass": {"kg": 1.0, "lb": un.KG_PER_LB, "slug": un.KG_PER_SLUG},
@@ -40,11 +67,32 @@ UNITS: dict[str, dict[str, float]] = {
     "dimensionless": {"": 1.0},
 }
 """Quantity kind -> accepted unit suffix -> SI per unit."""
+_Choice = TypeVar("_Choice", bound=str)
+_T = TypeVar("_T")
 
-_MISSING = object()
+
+class _Missing(enum.Enum):
+    """The type of :data:`MISSING` (an enum member, so a type checker can tell it from a value)."""
+
+    MISSING = enum.auto()
 
 
-def load_toml(path: Path, error: type[SimError]) -> dict[str, Any]:
+MISSING: Final = _Missing.MISSING
+"""The default of a required key: absent is an error."""
+
+
+def spelling(base: str, unit: str) -> str:
+    """The key of quantity ``base`` in ``unit`` (``alpha`` + ``deg`` -> ``alpha_deg``; no suffix
+    for a dimensionless quantity)."""
+    return f"{base}_{unit}" if unit else base
+
+
+def spellings(kinds: dict[str, Kind]) -> list[str]:
+    """Every accepted key of the quantities ``kinds`` (base name -> kind)."""
+    return [spelling(base, u) for base, kind in kinds.items() for u in UNITS[kind]]
+
+
+def load_toml(path: Path, error: type[SimError]) -> dict[str, object]:
     """Parse a TOML file; a missing or malformed file is an ``error`` naming it."""
     try:
         with open(path, "rb") as f:
@@ -58,56 +106,74 @@ def load_toml(path: Path, error: type[SimError]) -> dict[str, Any]:
 
 
 class Reader:
-    """A view of one TOML table; ``done()`` rejects keys nobody read."""
+    """A view of one TOML table; ``done()`` rejects keys nobody read.
 
-    def __init__(self, data: Any, where: str, source: str, error: type[SimError]) -> None:
+    The scalar accessors are named after the types they return (``str``, ``bool``, ``int``), so
+    inside this class the builtin types are spelled ``builtins.str`` and so on."""
+
+    def __init__(self, data: object, where: builtins.str, source: builtins.str, error: type[SimError]) -> None:
         self._where = where
         self._source = source
         self._error = error
         if not isinstance(data, dict):
             self.fail(f"expected a table, got {_kind(data)}")
-        self._data: dict[str, Any] = data
-        self._used: set[str] = set()
+        self._data: dict[builtins.str, object] = data
+        self._used: set[builtins.str] = set()
 
     # --- errors ----------------------------------------------------------------------
-    def path(self, key: str = "") -> str:
+    def path(self, key: builtins.str = "") -> builtins.str:
         return ".".join(p for p in (self._where, key) if p) or "(top level)"
 
-    def fail(self, message: str, key: str = "") -> None:
+    def fail(self, message: builtins.str, key: builtins.str = "") -> NoReturn:
         raise self._error(f"{self._source}: {self.path(key)}: {message}")
 
     # --- structure -------------------------------------------------------------------
-    def has(self, key: str) -> bool:
+    def has(self, key: builtins.str) -> builtins.bool:
         return key in self._data
 
-    def keys(self) -> list[str]:
+    def keys(self) -> list[builtins.str]:
         return list(self._data)
 
-    def raw(self, key: str, default: Any = _MISSING) -> Any:
+    def raw(self, key: builtins.str, default: object = MISSING) -> object:
         if key not in self._data:
-            if default is _MISSING:
+            if default is MISSING:
                 self.fail("missing (required)", key)
             return default
         self._used.add(key)
         return self._data[key]
 
-    def table(self, key: str, *, required: bool = True) -> "Reader | None":
+    def _child(self, data: object, where: builtins.str) -> Reader:
+        return Reader(data, where, self._source, self._error)
+
+    @overload
+    def table(self, key: builtins.str, *, required: Literal[True] = ...) -> Reader: ...
+    @overload
+    def table(self, key: builtins.str, *, required: builtins.bool) -> Reader | None: ...
+    def table(self, key: builtins.str, *, required: builtins.bool = True) -> Reader | None:
         if key not in self._data and not required:
             return None
-        return Reader(self.raw(key), self.path(key), self._source, self._error)
+        return self._child(self.raw(key), self.path(key))
 
-    def tables(self, key: str) -> list["Reader"]:
-        """An array of tables (``[[key]]``); absent means empty."""
+    def read_optional(self, key: builtins.str, read: Callable[[Reader], _T], default: _T) -> _T:
+        """``read`` of the table ``key``, or ``default`` when there is no such table."""
+        r = self.table(key, required=False)
+        return read(r) if r is not None else default
+
+    def tables(self, key: builtins.str, *, most: builtins.int | None = None, what: builtins.str = "tables") -> list[Reader]:
+        """An array of tables (``[[key]]``), at most ``most`` of them (``what`` names them in the
+        error); absent means empty."""
         items = self.raw(key, [])
         if not isinstance(items, list):
             self.fail(f"expected an array of tables, got {_kind(items)}", key)
-        return [Reader(it, f"{self.path(key)}[{i}]", self._source, self._error) for i, it in enumerate(items)]
+        if most is not None and len(items) > most:
+            self.fail(f"{len(items)} {what}; at most {most} are allowed", key)
+        return [self._child(it, f"{self.path(key)}[{i}]") for i, it in enumerate(items)]
 
-    def subtables(self) -> Iterator[tuple[str, "Reader"]]:
+    def subtables(self) -> Iterator[tuple[builtins.str, Reader]]:
         """Every remaining key, as a table."""
         for key in list(self._data):
             if key not in self._used:
-                yield key, Reader(self.raw(key), self.path(key), self._source, self._error)
+                yield key, self._child(self.raw(key), self.path(key))
 
     def done(self) -> None:
         unknown = [k for k in self._data if k not in self._used]
@@ -115,34 +181,38 @@ class Reader:
             self.fail(f"unknown key(s): {', '.join(sorted(unknown))}")
 
     # --- scalars -----------------------------------------------------------------------
-    def str(self, key: str, default: Any = _MISSING, *, choices: Sequence[str] | None = None) -> str:
+    def str(
+        self, key: builtins.str, default: builtins.str | _Missing = MISSING, *, choices: Sequence[builtins.str] | None = None
+    ) -> builtins.str:
         v = self.raw(key, default)
-        if not isinstance(v, str):
+        if not isinstance(v, builtins.str):
             self.fail(f"expected a string, got {_kind(v)}", key)
         if choices is not None and v not in choices:
             self.fail(f"{v!r} is not one of {', '.join(repr(c) for c in choices)}", key)
         return v
 
-    def bool(self, key: str, default: Any = _MISSING) -> bool:
+    def choice(self, key: builtins.str, choices: Sequence[_Choice], default: _Choice | _Missing = MISSING) -> _Choice:
+        """One of ``choices`` (typed as they are: a tuple of a ``Literal`` type gives that type)."""
+        v = self.str(key, default, choices=choices)
+        return next(c for c in choices if c == v)
+
+    def strings(self, key: builtins.str, *, what: builtins.str = "strings") -> tuple[builtins.str, ...]:
+        """A list of strings (absent means empty); ``what`` names them in the error."""
+        v = self.raw(key, [])
+        if not isinstance(v, list) or not all(isinstance(s, builtins.str) for s in v):
+            self.fail(f"expected a list of {what}", key)
+        return tuple(v)
+
+    def bool(self, key: builtins.str, default: builtins.bool | _Missing = MISSING) -> builtins.bool:
         v = self.raw(key, default)
-        if not isinstance(v, bool):
+        if not isinstance(v, builtins.bool):
             self.fail(f"expected true or false, got {_kind(v)}", key)
         return v
 
-    def number(self, key: str, default: Any = _MISSING, *, lo: float | None = None, hi: float | None = None) -> float:
+    def number(self, key: builtins.str, default: float | _Missing = MISSING, *, lo: float | None = None, hi: float | None = None) -> float:
+        """A number; a default is checked against ``lo`` and ``hi`` like a given value."""
         v = self.raw(key, default)
-        return self._check_number(v, key, lo, hi)
-
-    def int(self, key: str, default: Any = _MISSING, *, lo: int | None = None) -> int:
-        v = self.raw(key, default)
-        if isinstance(v, bool) or not isinstance(v, int):
-            self.fail(f"expected an integer, got {_kind(v)}", key)
-        if lo is not None and v < lo:
-            self.fail(f"must be >= {lo}, got {v}", key)
-        return v
-
-    def _check_number(self, v: Any, key: str, lo: float | None, hi: float | None) -> float:
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
+        if isinstance(v, builtins.bool) or not isinstance(v, (builtins.int, float)):
             self.fail(f"expected a number, got {_kind(v)}", key)
         x = float(v)
         if not math.isfinite(x):
@@ -153,19 +223,30 @@ class Reader:
             self.fail(f"must be <= {hi:g}, got {x:g}", key)
         return x
 
-    def numbers(self, key: str, default: Any = _MISSING, *, n: int | None = None) -> np.ndarray:
+    def int(self, key: builtins.str, default: builtins.int | _Missing = MISSING, *, lo: builtins.int | None = None) -> builtins.int:
         v = self.raw(key, default)
-        arr = self._array(v, key)
+        if isinstance(v, builtins.bool) or not isinstance(v, builtins.int):
+            self.fail(f"expected an integer, got {_kind(v)}", key)
+        if lo is not None and v < lo:
+            self.fail(f"must be >= {lo}, got {v}", key)
+        return v
+
+    def numbers(self, key: builtins.str, *, n: builtins.int | None = None) -> np.ndarray:
+        """A flat list of numbers (of length ``n`` when given)."""
+        arr = self.array(key)
         if arr.ndim != 1 or (n is not None and arr.size != n):
             want = f"a list of {n} numbers" if n is not None else "a flat list of numbers"
             self.fail(f"expected {want}, got shape {arr.shape}", key)
         return arr
 
-    def _array(self, v: Any, key: str) -> np.ndarray:
-        def bad(x: Any) -> bool:
+    def array(self, key: builtins.str) -> np.ndarray:
+        """A rectangular nested list of finite numbers."""
+        v = self.raw(key)
+
+        def bad(x: object) -> builtins.bool:
             if isinstance(x, list):
                 return any(bad(y) for y in x)
-            return isinstance(x, bool) or not isinstance(x, (int, float))
+            return isinstance(x, builtins.bool) or not isinstance(x, (builtins.int, float))
 
         if not isinstance(v, list) or bad(v):
             self.fail("expected a (nested) list of numbers", key)
@@ -177,28 +258,34 @@ class Reader:
             self.fail("values must be finite", key)
         return arr
 
-    def array(self, key: str) -> np.ndarray:
-        """A rectangular nested list of numbers."""
-        return self._array(self.raw(key), key)
-
     # --- quantities with units -------------------------------------------------------
-    def unit_key(self, base: str, kind: str, *, required: bool = True) -> tuple[str, float] | None:
+    @overload
+    def unit_key(self, base: builtins.str, kind: Kind, *, required: Literal[True] = ...) -> tuple[builtins.str, float]: ...
+    @overload
+    def unit_key(self, base: builtins.str, kind: Kind, *, required: builtins.bool) -> tuple[builtins.str, float] | None: ...
+    def unit_key(self, base: builtins.str, kind: Kind, *, required: builtins.bool = True) -> tuple[builtins.str, float] | None:
         """The one key spelling ``base_<unit>`` present, and its SI factor."""
         units = UNITS[kind]
-        found = [(f"{base}_{u}" if u else base, f) for u, f in units.items() if (f"{base}_{u}" if u else base) in self._data]
+        found = [(spelling(base, u), f) for u, f in units.items() if spelling(base, u) in self._data]
         if len(found) > 1:
             self.fail(f"give {base} once, not as {' and '.join(k for k, _ in found)}")
         if not found:
             if required:
-                spellings = ", ".join(f"{base}_{u}" if u else base for u in units)
-                self.fail(f"missing (required; one of {spellings})")
+                self.fail(f"missing (required; one of {', '.join(spelling(base, u) for u in units)})")
             return None
         return found[0]
 
-    def quantity(self, base: str, kind: str, default: Any = _MISSING, *, lo: float | None = None, hi: float | None = None) -> float:
-        """A scalar quantity in SI; ``lo``/``hi`` bounds are in SI too."""
-        hit = self.unit_key(base, kind, required=default is _MISSING)
+    def given(self, base: builtins.str, kind: Kind) -> builtins.bool:
+        """Whether quantity ``base`` is given (in any one unit)."""
+        return self.unit_key(base, kind, required=False) is not None
+
+    def quantity(
+        self, base: builtins.str, kind: Kind, default: float | _Missing = MISSING, *, lo: float | None = None, hi: float | None = None
+    ) -> float:
+        """A scalar quantity in SI; ``lo``/``hi`` bounds are in SI too (a default is not checked)."""
+        hit = self.unit_key(base, kind, required=default is MISSING)
         if hit is None:
+            assert not isinstance(default, _Missing)  # unit_key failed for a required quantity
             return float(default)
         key, factor = hit
         x = self.number(key) * factor
@@ -208,15 +295,25 @@ class Reader:
             self.fail(f"must be <= {hi / factor:g}, got {x / factor:g}", key)
         return x
 
-    def vector(self, base: str, kind: str, default: Any = _MISSING, *, n: int = 3) -> np.ndarray:
-        hit = self.unit_key(base, kind, required=default is _MISSING)
+    def optional_quantity(self, base: builtins.str, kind: Kind, *, lo: float | None = None, hi: float | None = None) -> float | None:
+        """A scalar quantity in SI, or None when it is not given."""
+        return self.quantity(base, kind, lo=lo, hi=hi) if self.given(base, kind) else None
+
+    def vector(self, base: builtins.str, kind: Kind, default: Sequence[float] | _Missing = MISSING, *, n: builtins.int = 3) -> np.ndarray:
+        """A list of ``n`` numbers in SI."""
+        hit = self.unit_key(base, kind, required=default is MISSING)
         if hit is None:
+            assert not isinstance(default, _Missing)  # unit_key failed for a required quantity
             return np.asarray(default, dtype=float)
         key, factor = hit
         return self.numbers(key, n=n) * factor
 
+    def optional_vector(self, base: builtins.str, kind: Kind, *, n: builtins.int = 3) -> np.ndarray | None:
+        """A list of ``n`` numbers in SI, or None when it is not given."""
+        return self.vector(base, kind, n=n) if self.given(base, kind) else None
 
-def _kind(v: Any) -> str:
+
+def _kind(v: object) -> str:
     if isinstance(v, bool):
         return "a boolean"
     if isinstance(v, (int, float)):
@@ -230,11 +327,10 @@ def _kind(v: Any) -> str:
     return type(v).__name__
 
 
-def parse_unit_name(name: str, kinds: dict[str, str], fail: Callable[[str], None]) -> tuple[str, float]:
+def parse_unit_name(name: str, kinds: dict[str, Kind], fail: Callable[[str], NoReturn]) -> tuple[str, float]:
     """Split ``alpha_deg`` into base ``alpha`` and SI factor, given ``kinds[base] -> quantity kind``."""
     for base, kind in kinds.items():
         for unit, factor in UNITS[kind].items():
-            if name == (f"{base}_{unit}" if unit else base):
+            if name == spelling(base, unit):
                 return base, factor
     fail(f"unknown variable {name!r}")
-    raise AssertionError  # unreachable

@@ -21,39 +21,46 @@ cbar / 2V``; terms in ``alphadot_hat`` are kept apart so the EOM can solve for a
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 import numpy as np
 
-from sim_core.aircraft.tables import Table, TablePack, locate, pack_tables, table_value
+from sim_core.aircraft.tables import Table, TablePack, locate, pack_tables, padded, table_value
 from sim_core.dynamics.jit import kernel
+
+if TYPE_CHECKING:
+    from sim_core.tomlread import Kind
 
 # --- the aero variable vector (table inputs and term factors), SI --------------------------
 ALPHA, BETA, ABS_BETA, SIGN_BETA, PHAT, QHAT, RHAT, ALPHADOT_HAT = range(8)
 ELEVATOR, AILERON, RUDDER, FLAP, MACH = range(8, 13)
 N_VARS = 13
 
-AERO_VARIABLES: dict[str, tuple[int, str]] = {
+AERO_VARIABLES: dict[str, tuple[int, Kind]] = {
     "alpha": (ALPHA, "angle"),
     "beta": (BETA, "angle"),
     "abs_beta": (ABS_BETA, "angle"),
-    "sign_beta": (SIGN_BETA, "1"),
-    "phat": (PHAT, "1"),
-    "qhat": (QHAT, "1"),
-    "rhat": (RHAT, "1"),
-    "alphadot_hat": (ALPHADOT_HAT, "1"),
+    "sign_beta": (SIGN_BETA, "dimensionless"),
+    "phat": (PHAT, "dimensionless"),
+    "qhat": (QHAT, "dimensionless"),
+    "rhat": (RHAT, "dimensionless"),
+    "alphadot_hat": (ALPHADOT_HAT, "dimensionless"),
     "elevator": (ELEVATOR, "angle"),
     "aileron": (AILERON, "angle"),
     "rudder": (RUDDER, "angle"),
     "flap": (FLAP, "angle"),
-    "mach": (MACH, "1"),
+    "mach": (MACH, "dimensionless"),
 }
-"""Base name -> (variable index, kind).  Angles take a ``_deg`` or ``_rad`` suffix in profiles."""
+"""Base name -> (variable index, quantity kind).  Angles take a ``_deg`` or ``_rad`` suffix in profiles."""
 
+AeroKind = Literal["derivatives", "tables"]
 ForceAxes = Literal["body", "stability", "wind"]
 MomentAxes = Literal["body", "stability"]
+MODEL_KINDS: tuple[AeroKind, ...] = ("derivatives", "tables")
+FORCE_AXES: tuple[ForceAxes, ...] = ("body", "stability", "wind")
+MOMENT_AXES: tuple[MomentAxes, ...] = ("body", "stability")
 
-COEFFICIENT_SLOTS: dict[str, dict[str, int]] = {
+COEFFICIENT_SLOTS: dict[ForceAxes, dict[str, int]] = {
     "body": {"CX": 0, "CY": 1, "CZ": 2, "Cl": 3, "Cm": 4, "Cn": 5},
     "stability": {"CD": 0, "CY": 1, "CL": 2, "Cl": 3, "Cm": 4, "Cn": 5},
     "wind": {"CD": 0, "CC": 1, "CL": 2, "Cl": 3, "Cm": 4, "Cn": 5},
@@ -86,7 +93,7 @@ class Term:
 class AeroModel:
     """An aerodynamic model: its terms, axes and reference geometry."""
 
-    kind: Literal["derivatives", "tables"]
+    kind: AeroKind
     force_axes: ForceAxes
     moment_axes: MomentAxes
     terms: tuple[Term, ...]
@@ -94,30 +101,22 @@ class AeroModel:
     """Moment reference point, body-frame coordinates from the profile datum (m)."""
 
     def pack(self) -> "AeroPack":
-        """The compiled form of this model."""
-        tables = pack_tables([t.table for t in self.terms])
-        n = len(self.terms)
-        fac = np.full((max(n, 1), MAX_FACTORS), -1, dtype=np.int64)
-        nfac = np.zeros(max(n, 1), dtype=np.int64)
-        slot = np.zeros(max(n, 1), dtype=np.int64)
-        scale = np.zeros(max(n, 1))
-        alphadot = np.zeros(max(n, 1), dtype=np.int64)
-        for i, t in enumerate(self.terms):
-            slot[i] = t.slot
-            scale[i] = t.scale
-            nfac[i] = len(t.factors)
+        """The compiled form of this model (arrays of one entry for a model without terms)."""
+        terms = self.terms
+        fac = np.full((max(len(terms), 1), MAX_FACTORS), -1, dtype=np.int64)
+        for i, t in enumerate(terms):
             fac[i, : len(t.factors)] = t.factors
-            alphadot[i] = 1 if ALPHADOT_HAT in t.factors else 0
+        alphadot = padded([1 if ALPHADOT_HAT in t.factors else 0 for t in terms], np.int64)
         return AeroPack(
-            tables=tables,
-            n_terms=n,
-            term_slot=slot,
-            term_scale=scale,
-            term_nfac=nfac,
+            tables=pack_tables([t.table for t in terms]),
+            n_terms=len(terms),
+            term_slot=padded([t.slot for t in terms], np.int64),
+            term_scale=padded([t.scale for t in terms], float),
+            term_nfac=padded([len(t.factors) for t in terms], np.int64),
             term_fac=fac,
             term_alphadot=alphadot,
-            force_axes={"body": 0, "stability": 1, "wind": 2}[self.force_axes],
-            moment_axes=0 if self.moment_axes == "body" else 1,
+            force_axes=FORCE_AXES.index(self.force_axes),
+            moment_axes=MOMENT_AXES.index(self.moment_axes),
             has_alphadot=bool(alphadot.any()),
         )
 

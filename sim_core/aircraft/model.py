@@ -7,7 +7,7 @@ hot loop never allocates.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -119,10 +119,11 @@ def scratch_row(s: Scratch, i: int) -> Scratch:
                    s.eng_idx[i], s.eng_frac[i], s.thrust[i], s.aux[i], s.k[i], s.xt[i])  # fmt: skip
 
 
-def flatten_model(model: KernelModel) -> tuple:
+def flatten_model(model: KernelModel) -> tuple[object, ...]:
     """The leaves of the nested model, in field order (numba's parallel loops take flat tuples
-    only; :func:`unflatten_model` rebuilds the model inside the loop)."""
-    out: list = []
+    only; :func:`unflatten_model` rebuilds the model inside the loop).  The leaves are arrays,
+    ints, floats and a bool, in an order no tuple type can spell: hence ``object``."""
+    out: list[object] = []
 
     def walk(node: object) -> None:
         if isinstance(node, tuple) and hasattr(node, "_fields"):
@@ -148,10 +149,12 @@ N_LEAVES = _K0 + len(KernelModel._fields) - 3
 
 
 @kernel
-def unflatten_model(f: tuple) -> KernelModel:
+def unflatten_model(f: tuple[Any, ...]) -> KernelModel:
     """Inverse of :func:`flatten_model` (field order: the pack's tables first, the engine pack's
-    tables last, as the NamedTuple definitions have them)."""
+    tables last, as the NamedTuple definitions have them).  ``f`` is typed ``Any`` per leaf because
+    the leaves are of the packs' mixed field types, in field order (see :func:`flatten_model`)."""
     aero = AeroPack(TablePack(*f[0:_NT]), *f[_A0:_E0])
-    engines = EnginePack(*f[_E0:_ET0], TablePack(*f[_ET0:_M0]))
+    # the star fills every field but the last (tables); numba needs this positional form
+    engines = EnginePack(*f[_E0:_ET0], TablePack(*f[_ET0:_M0]))  # type: ignore[call-arg]
     mass = MassPack(*f[_M0:_K0])
     return KernelModel(aero, engines, mass, *f[_K0:N_LEAVES])

@@ -15,22 +15,26 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple, Sequence
+from typing import TYPE_CHECKING, NamedTuple, Sequence
 
 import numpy as np
 
-from sim_core.aircraft.tables import Table, TablePack, locate_table, pack_tables, table_value
+from sim_core.aircraft.tables import Table, TablePack, locate_table, pack_tables, padded, table_value
 from sim_core.dynamics.jit import kernel
+
+if TYPE_CHECKING:
+    from sim_core.tomlread import Kind
 
 # --- the engine variable vector ----------------------------------------------------------
 POWER, ALT, MACH, THROTTLE = range(4)
 N_VARS = 4
-ENGINE_VARIABLES: dict[str, tuple[int, str]] = {
-    "power_pct": (POWER, "1"),
+ENGINE_VARIABLES: dict[str, tuple[int, Kind]] = {
+    "power_pct": (POWER, "dimensionless"),
     "alt": (ALT, "length"),
-    "mach": (MACH, "1"),
-    "throttle": (THROTTLE, "1"),
+    "mach": (MACH, "dimensionless"),
+    "throttle": (THROTTLE, "dimensionless"),
 }
+"""Base name -> (variable index, quantity kind) of the engine tables' inputs."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,7 +81,9 @@ class EnginePack(NamedTuple):
 def pack_engines(engines: Sequence[Engine]) -> EnginePack:
     """Compile a list of engines."""
     tables: list[Table] = []
-    thrust_ids, map_ids, fuel_ids = [], [], []
+    thrust_ids: list[int] = []
+    map_ids: list[int] = []
+    fuel_ids: list[int] = []
     for e in engines:
         thrust_ids.append(len(tables))
         tables.append(e.thrust)
@@ -90,23 +96,18 @@ def pack_engines(engines: Sequence[Engine]) -> EnginePack:
             tables.append(e.power_map)
     if not tables:
         tables.append(Table.constant(0.0))
-    n = len(engines)
-
-    def arr(values: list[float]) -> np.ndarray:
-        return np.array(values if values else [0.0], dtype=float)
-
     return EnginePack(
-        n=n,
-        position=np.array([e.position_m for e in engines] or [[0.0, 0.0, 0.0]], dtype=float),
-        axis=np.array([e.axis for e in engines] or [[1.0, 0.0, 0.0]], dtype=float),
-        thrust_table=np.array(thrust_ids or [0], dtype=np.int64),
-        map_table=np.array(map_ids or [-1], dtype=np.int64),
-        tau_up=arr([e.spool_up_s for e in engines]),
-        tau_down=arr([e.spool_down_s for e in engines]),
-        h_rotor=arr([e.rotor_angular_momentum for e in engines]),
-        windmill_area=arr([e.windmill_drag_area_m2 for e in engines]),
-        fuel_table=np.array(fuel_ids or [0], dtype=np.int64),
-        fuel_is_tsfc=np.array([1 if e.fuel_is_tsfc else 0 for e in engines] or [0], dtype=np.int64),
+        n=len(engines),
+        position=np.array([e.position_m for e in engines] or [np.zeros(3)], dtype=float),
+        axis=np.array([e.axis for e in engines] or [np.array([1.0, 0.0, 0.0])], dtype=float),
+        thrust_table=padded(thrust_ids, np.int64),
+        map_table=padded(map_ids, np.int64, fill=-1),
+        tau_up=padded([e.spool_up_s for e in engines], float),
+        tau_down=padded([e.spool_down_s for e in engines], float),
+        h_rotor=padded([e.rotor_angular_momentum for e in engines], float),
+        windmill_area=padded([e.windmill_drag_area_m2 for e in engines], float),
+        fuel_table=padded(fuel_ids, np.int64),
+        fuel_is_tsfc=padded([1 if e.fuel_is_tsfc else 0 for e in engines], np.int64),
         tables=pack_tables(tables),
     )
 
@@ -119,7 +120,7 @@ def commanded_power(pack: EnginePack, i: int, throttle: float, var: np.ndarray, 
         return 100.0 * throttle
     var[THROTTLE] = throttle
     locate_table(pack.tables, t, var, idx, frac)
-    return table_value(pack.tables, t, idx, frac)
+    return float(table_value(pack.tables, t, idx, frac))
 
 
 @kernel
@@ -139,7 +140,7 @@ def thrust(pack: EnginePack, i: int, power: float, alt: float, mach: float, var:
     var[MACH] = mach
     t = pack.thrust_table[i]
     locate_table(pack.tables, t, var, idx, frac)
-    return table_value(pack.tables, t, idx, frac)
+    return float(table_value(pack.tables, t, idx, frac))
 
 
 @kernel
@@ -160,7 +161,7 @@ def fuel_flow(
     var[MACH] = mach
     t = pack.fuel_table[i]
     locate_table(pack.tables, t, var, idx, frac)
-    value = max(0.0, table_value(pack.tables, t, idx, frac))
+    value = max(0.0, float(table_value(pack.tables, t, idx, frac)))
     if pack.fuel_is_tsfc[i] == 1:
         return value * max(thrust_n, 0.0)
     return value

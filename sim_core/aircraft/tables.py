@@ -82,6 +82,12 @@ class TablePack(NamedTuple):
     data: np.ndarray  # float64[...]
 
 
+def padded(values: Sequence[float], dtype: type[np.int64] | type[float], fill: float = 0.0) -> np.ndarray:
+    """``values`` as a 1-D array of ``dtype``, or the one element ``fill`` when there are none (the
+    compiled kernel's arrays are never empty)."""
+    return np.array(list(values) or [fill], dtype=dtype)
+
+
 def pack_tables(tables: Sequence[Table]) -> TablePack:
     """Pack ``tables`` (in order: table ``i`` of the list is table ``i`` of the pack)."""
     axis_index: dict[tuple[int, tuple[float, ...], bool], int] = {}
@@ -92,9 +98,13 @@ def pack_tables(tables: Sequence[Table]) -> TablePack:
     axis_x0: list[float] = []
     axis_inv: list[float] = []
     bp: list[float] = []
-    tab_ndim, tab_axis, tab_start, tab_stride, data = [], [], [], [], []
+    tab_ndim: list[int] = []
+    tab_axis: list[list[int]] = []
+    tab_start: list[int] = []
+    tab_stride: list[list[int]] = []
+    data: list[float] = []
     for table in tables:
-        axes = []
+        axes: list[int] = []
         for a in table.axes:
             k = a.key()
             if k not in axis_index:
@@ -182,13 +192,13 @@ def table_value(pack: TablePack, t: int, idx: np.ndarray, frac: np.ndarray) -> f
     base = pack.tab_start[t]
     d = pack.data
     if nd == 0:
-        return d[base]
+        return float(d[base])
     a0 = pack.tab_axis[t, 0]
     i0 = base + idx[a0] * pack.tab_stride[t, 0]
     f0 = frac[a0]
     s0 = pack.tab_stride[t, 0]
     if nd == 1:
-        return d[i0] + f0 * (d[i0 + s0] - d[i0])
+        return float(d[i0] + f0 * (d[i0 + s0] - d[i0]))
     a1 = pack.tab_axis[t, 1]
     i1 = idx[a1] * pack.tab_stride[t, 1]
     f1 = frac[a1]
@@ -197,7 +207,7 @@ def table_value(pack: TablePack, t: int, idx: np.ndarray, frac: np.ndarray) -> f
         j = i0 + i1
         v0 = d[j] + f1 * (d[j + s1] - d[j])
         v1 = d[j + s0] + f1 * (d[j + s0 + s1] - d[j + s0])
-        return v0 + f0 * (v1 - v0)
+        return float(v0 + f0 * (v1 - v0))
     a2 = pack.tab_axis[t, 2]
     i2 = idx[a2] * pack.tab_stride[t, 2]
     f2 = frac[a2]
@@ -209,7 +219,7 @@ def table_value(pack: TablePack, t: int, idx: np.ndarray, frac: np.ndarray) -> f
     c11 = d[j + s0 + s1] + f2 * (d[j + s0 + s1 + s2] - d[j + s0 + s1])
     c0 = c00 + f1 * (c01 - c00)
     c1 = c10 + f1 * (c11 - c10)
-    return c0 + f0 * (c1 - c0)
+    return float(c0 + f0 * (c1 - c0))
 
 
 def evaluate(table: Table, variables: Sequence[float]) -> float:

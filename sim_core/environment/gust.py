@@ -1,4 +1,5 @@
-"""The discrete 1-cosine gust of MIL-F-8785C §3.7.4 (reference/turbulence.md §4).
+"""The discrete 1-cosine gust of MIL-F-8785C §3.7.4 (the shape of the MathWorks Aerospace Blockset's
+"Discrete Wind Gust Model", which implements 8785C).
 
 The gust is a function of the distance flown into it (the caller integrates true airspeed from
 the trigger), not of time: ``v(x) = (vm/2) (1 - cos(pi x/dm))`` for ``0 <= x <= dm``.
@@ -18,6 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
+from sim_core.environment.validate import finite_fields
 from sim_core.errors import WeatherError
 
 GustAxis = Literal["u", "v", "w"]
@@ -38,10 +40,7 @@ class CosineGust:
     shape: GustShape = "full"
 
     def __post_init__(self) -> None:
-        for name in ("amplitude_mps", "length_m"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise WeatherError(f"gust: {name} must be a finite number, got {v!r}")
+        finite_fields(self, ("amplitude_mps", "length_m"), "gust")
         if abs(self.amplitude_mps) > MAX_AMPLITUDE_MPS:
             raise WeatherError(f"gust: amplitude {self.amplitude_mps:g} m/s is beyond +/-{MAX_AMPLITUDE_MPS:g} m/s")
         if not LENGTH_RANGE_M[0] <= self.length_m <= LENGTH_RANGE_M[1]:

@@ -1,8 +1,9 @@
 """The Oseguera-Bowles downburst: an axisymmetric stagnation-point flow that satisfies continuity.
 
 Source: R. M. Oseguera and R. L. Bowles, "A simple, analytic 3-dimensional downburst model based
-on boundary layer stagnation flow", NASA TM-100632, July 1988 (errata Oct 1988), in the form
-reproduced in reference/turbulence.md §5 (continuity verified symbolically there):
+on boundary layer stagnation flow", NASA TM-100632, July 1988 (errata Oct 1988), in the form in
+which its equations are commonly reproduced; the pair satisfies continuity, (1/r) d(r u_r)/dr +
+dw/dh = 0 (``tests/sim_core/environment/test_microburst.py`` checks it):
 
 * radial outflow  ``u_r(r, h) = (lambda R^2 / (2 r)) [1 - e^(-(r/R)^2)] [e^(-h/z*) - e^(-h/eps)]``;
 * vertical (up)   ``w(r, h) = -lambda [eps (e^(-h/eps) - 1) - z* (e^(-h/z*) - 1)] e^(-(r/R)^2)`` (< 0: down).
@@ -19,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from sim_core.environment.validate import finite_fields
 from sim_core.errors import WeatherError
 
 
@@ -57,10 +59,7 @@ class Microburst:
     """The scale factor lambda (1/s), derived from ``u_max_mps``."""
 
     def __post_init__(self) -> None:
-        for name in ("north_m", "east_m", "radius_m", "u_max_mps", "z_star_m", "eps_m"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise WeatherError(f"microburst: {name} must be a finite number, got {v!r}")
+        finite_fields(self, ("north_m", "east_m", "radius_m", "u_max_mps", "z_star_m", "eps_m"), "microburst")
         if not RADIUS_RANGE_M[0] <= self.radius_m <= RADIUS_RANGE_M[1]:
             raise WeatherError(f"microburst: radius {self.radius_m:g} m is outside {RADIUS_RANGE_M[0]:g}..{RADIUS_RANGE_M[1]:g} m")
         if not 0.0 <= self.u_max_mps <= MAX_U_MPS:

@@ -1,24 +1,35 @@
 """Dryden turbulence per MIL-F-8785C §3.7.2-3.7.3 and MIL-HDBK-1797, discretised exactly.
 
-Source: reference/turbulence.md (the research note; sections cited as §n).  Units inside are SI;
-the scale-length and intensity laws are stated in ft and ft/s by the documents and are evaluated in
-those units, then converted.
+Sources: MIL-F-8785C, *Flying Qualities of Piloted Airplanes*, 5 Nov 1980, §3.7 (the Dryden
+spectra of §3.7.2; the medium/high-altitude scale length of §3.7.2.1, p. 48, and the
+probability-of-exceedance intensities of Fig. 7, p. 49; the low-altitude lengths and intensities of
+Figs. 10-11, pp. 55-56); MIL-HDBK-1797 for its own notation of the same spectra (as implemented in
+Hakim & Arifianto, J. Phys. Conf. Ser. 1005 012017, 2018); and JSBSim's ``FGWinds.cpp``
+(JSBSim-Team/jsbsim, ``src/models/atmosphere/``) for the two choices the documents leave open (the
+10-ft floor and the 1000-2000 ft interpolation).  Units inside are SI; the scale-length and
+intensity laws are stated in ft and ft/s by the documents and are evaluated in those units, then
+converted.
 
 **One filter, two documents.**  MIL-HDBK-1797 writes the v and w spectra with lengths that are half
-of MIL-F-8785C's (§1.1): the 1797 spectrum with L(1797) is exactly the 8785C spectrum with
-L(8785C) = 2 L(1797), for v, w and p (and so q and r).  :func:`scale_lengths_m` returns the lengths
-as the chosen document states them; the filter always uses the 8785C form with 8785C lengths
-(:func:`filter_lengths_m`), converting 1797 lengths by ``L_8785 = 2 L_1797`` for v and w.  So the
-choice of document changes only the reported lengths, never the turbulence (pairing one document's
-formula with the other's lengths, the note's main pitfall, cannot happen).
+of MIL-F-8785C's: the 1797 spectrum with L(1797) is exactly the 8785C spectrum with
+L(8785C) = 2 L(1797), for v, w and p (and so q and r) (substitute and compare; the tests check it).
+:func:`scale_lengths_m` returns the lengths as the chosen document states them; the filter always
+uses the 8785C form with 8785C lengths (:func:`filter_lengths_m`), converting 1797 lengths by
+``L_8785 = 2 L_1797`` for v and w.  So the choice of document changes only the reported lengths,
+never the turbulence: pairing one document's formula with the other's lengths (which puts the v,
+w, p, q and r corner frequencies off by 2, the disagreement Hakim & Arifianto 2018 found between
+their 1797 build and MATLAB's Aerospace Blockset) cannot happen.
 
 **Axes.**  The filter's u, v, w are along the body axes at every altitude (the frozen field flown
-along x).  8785C aligns the low-altitude axes with the mean wind at 20 ft (§2); that refinement is
-not implemented.  Rates follow Etkin: ``p_g = dw_g/dy``, ``q_g = -dw_g/dx``, ``r_g = dv_g/dx`` (the
-rates of the air's equivalent rigid rotation), so the aerodynamics see ``omega - omega_g``.
+along x).  The low-altitude model of 8785C aligns its axes with the mean wind at 20 ft (MATLAB's
+Dryden blocks rotate by the wind direction there); that refinement is not implemented.  Rates
+follow Etkin (*Dynamics of Atmospheric Flight*, Wiley, 1972): ``p_g = dw_g/dy``,
+``q_g = -dw_g/dx``, ``r_g = dv_g/dx`` (the rates of the air's equivalent rigid rotation), so the
+aerodynamics see ``omega - omega_g``.
 
-**Altitude.**  Everything uses height above the terrain, clipped below at 10 ft (as JSBSim does,
-§6.7; the exact discretisation stays stable at the short lengths this gives, §1.4 pitfall 4).
+**Altitude.**  Everything uses height above the terrain, clipped below at 10 ft (as JSBSim's
+``FGWinds.cpp`` does).  The exact discretisation stays stable at the short lengths this gives,
+where an explicit-Euler coefficient ``1 - 2T/tau`` (JSBSim's) turns negative once T > tau/2.
 """
 
 from __future__ import annotations
@@ -29,26 +40,31 @@ from typing import Literal
 
 import numpy as np
 
+from sim_core.environment.validate import in_range, is_number
 from sim_core.errors import WeatherError
 from sim_core.units import M_PER_FT, MPS_PER_KT
 
 Document = Literal["8785c", "1797"]
 Intensity = Literal["none", "light", "moderate", "severe"]
-DOCUMENTS: tuple[str, ...] = ("8785c", "1797")
-INTENSITIES: tuple[str, ...] = ("none", "light", "moderate", "severe")
+DOCUMENTS: tuple[Document, ...] = ("8785c", "1797")
+INTENSITIES: tuple[Intensity, ...] = ("none", "light", "moderate", "severe")
 
-# --- MIL-F-8785C constants (reference/turbulence.md §2) --------------------------------------
-H_MIN_FT = 10.0  # low-altitude laws clipped at 10 ft (JSBSim FGWinds.cpp; note §2, §6.7)
+# --- MIL-F-8785C constants ------------------------------------------------------------------
+H_MIN_FT = 10.0  # low-altitude laws clipped at 10 ft (JSBSim FGWinds.cpp)
 H_LOW_FT = 1000.0  # below: low-altitude model (8785C Figs. 10-11)
 H_HIGH_FT = 2000.0  # above: medium/high-altitude model (8785C §3.7.2.1, Fig. 7)
 L_HIGH_FT = 1750.0  # Dryden scale length above 2000 ft, 8785C §3.7.2.1 p. 48
-CATEGORY_W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}  # note §2, [MW-old]
-CATEGORY_POE = {"light": 1e-2, "moderate": 1e-3, "severe": 1e-5}  # note §2, the 10^-2/-3/-5 curves
+# W20 of light / moderate / severe low-altitude turbulence: 15 / 30 / 45 kt (MathWorks Aerospace
+# Blockset, "Dryden Wind Turbulence Model" reference page, after MIL-F-8785C Fig. 11)
+CATEGORY_W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
+# the 10^-2 / 10^-3 / 10^-5 curves of 8785C Fig. 7 (JSBSim FGWinds.h severities 3, 4, 6)
+CATEGORY_POE = {"light": 1e-2, "moderate": 1e-3, "severe": 1e-5}
 MAX_W20_MPS = 50.0
 MIN_SPEED_MPS = 1.0  # at or below this true airspeed the frozen-field model is meaningless: zero
 
 POE_VALUES: tuple[float, ...] = (2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
-"""Probability-of-exceedance rows of 8785C Fig. 7 (row to POE mapping: note §2, [UMN], [LADAC])."""
+"""Probability-of-exceedance rows of 8785C Fig. 7 (the row to POE mapping of JSBSim FGWinds.cpp and of
+LADAC, iff-gsc/LADAC ``environment/atmosphere/turbulenceIntensityRMS.m``: exponents -0.699, -1 ... -6)."""
 POE_ALT_FT = (500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0, 80000.0)
 POE_SIGMA_FPS: tuple[tuple[float, ...], ...] = (
     (3.2, 2.2, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
@@ -59,13 +75,14 @@ POE_SIGMA_FPS: tuple[tuple[float, ...], ...] = (
     (15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1),
     (18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2),
 )
-"""sigma (ft/s) vs altitude (ft) per POE row: 8785C Fig. 7 as tabulated by JSBSim FGWinds.cpp,
-MATLAB's ``sigma_vec`` and LADAC (note §2); interpolated linearly in altitude, held beyond the ends."""
+"""sigma (ft/s) vs altitude (ft) per POE row: 8785C Fig. 7 (p. 49) as tabulated by JSBSim FGWinds.cpp,
+the MathWorks Dryden blocks' ``sigma_vec`` and LADAC (the same numbers in all three); interpolated
+linearly in altitude, held beyond the ends."""
 
 SQRT3 = math.sqrt(3.0)
 C_SIGMA_P = math.sqrt(0.1 * math.pi**2 * (math.pi / 4.0) ** (1.0 / 3.0))
 """sigma_p = C_SIGMA_P sigma_w / (Lw b^2)^(1/3) = 0.9543...: the exact integral of the 8785C Phi_p
-(note §1.2, checked there with sympy; here: the integral of 1/(1+(4b Omega/pi)^2) is pi^2/(8b))."""
+(§3.7.2), derived here: the integral over Omega of 1/(1+(4b Omega/pi)^2) is pi^2/(8b)."""
 P_STATIONARY_2 = ((0.5, 0.25), (0.25, 0.25))
 """Stationary covariance of the normalised 2-state (v, w) filter state (see :class:`Dryden`)."""
 BLOCK = 4096  # noise rows drawn per block
@@ -105,11 +122,9 @@ class TurbulenceSpec:
         if any(explicit) and not all(explicit):
             raise WeatherError("turbulence: explicit turbulence needs both w20 and poe")
         if self.w20_mps is not None:
-            w = self.w20_mps
-            if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or not 0.0 <= w <= MAX_W20_MPS:
-                raise WeatherError(f"turbulence: w20 must be within 0..{MAX_W20_MPS:g} m/s, got {w!r}")
+            in_range("turbulence", "w20", self.w20_mps, (0.0, MAX_W20_MPS), "m/s")
         if self.poe is not None:
-            if isinstance(self.poe, bool) or not isinstance(self.poe, (int, float)):
+            if not is_number(self.poe):
                 raise WeatherError(f"turbulence: probability of exceedance must be a number, got {self.poe!r}")
             poe_index(self.poe)
 
@@ -128,7 +143,7 @@ class TurbulenceSpec:
 
 # --- scale lengths and intensities ---------------------------------------------------------
 def _low_den(h_ft: float) -> float:
-    return 0.177 + 0.000823 * h_ft  # 8785C Figs. 10-11 (note §2)
+    return 0.177 + 0.000823 * h_ft  # 8785C Figs. 10-11, pp. 55-56
 
 
 def _lengths_8785c_ft(h_ft: float) -> tuple[float, float, float]:
@@ -138,7 +153,7 @@ def _lengths_8785c_ft(h_ft: float) -> tuple[float, float, float]:
         return lu, lu, h_ft
     if h_ft < H_HIGH_FT:
         # 1000-2000 ft: parameters interpolated linearly in h, as JSBSim FGWinds.cpp does
-        # (L = 1000 + 0.75 (h - 1000) ft; note §2 and §6.7), from the 1000-ft values to 1750 ft.
+        # (L = 1000 + 0.75 (h - 1000) ft), from the 1000-ft values to 1750 ft.
         el = H_LOW_FT + (L_HIGH_FT - H_LOW_FT) * (h_ft - H_LOW_FT) / (H_HIGH_FT - H_LOW_FT)
         return el, el, el
     return L_HIGH_FT, L_HIGH_FT, L_HIGH_FT
@@ -159,10 +174,10 @@ def _sigmas_fps(h_ft: float, w20_fps: float, row: int) -> tuple[float, float, fl
     """(sigma_u, sigma_v, sigma_w) in ft/s; h already clipped at 10 ft."""
     sw_low = 0.1 * w20_fps  # 8785C Fig. 11: sigma_w = 0.1 W20
     if h_ft < H_LOW_FT:
-        su = sw_low / _low_den(h_ft) ** 0.4  # the 0.4 exponent, not the length's 1.2 (note §2 pitfall)
+        su = sw_low / _low_den(h_ft) ** 0.4  # 8785C Fig. 11: the 0.4 exponent, not the length's 1.2
         return su, su, sw_low
     if h_ft < H_HIGH_FT:
-        # JSBSim's interpolation (FGWinds.cpp; note §2): sigma = 0.1 W20 + (h-1000)/1000 (POE(h) - 0.1 W20)
+        # JSBSim's interpolation (FGWinds.cpp): sigma = 0.1 W20 + (h-1000)/1000 (POE(h) - 0.1 W20)
         s = sw_low + (h_ft - H_LOW_FT) / (H_HIGH_FT - H_LOW_FT) * (_poe_sigma_fps(h_ft, row) - sw_low)
         return s, s, s
     s = _poe_sigma_fps(h_ft, row)
@@ -171,7 +186,8 @@ def _sigmas_fps(h_ft: float, w20_fps: float, row: int) -> tuple[float, float, fl
 
 def scale_lengths_m(h_agl_m: float, spec: Document = "8785c") -> tuple[float, float, float]:
     """(Lu, Lv, Lw) in m at ``h_agl_m`` as document ``spec`` states them (1797: Lv = Lu/2 and
-    Lw = h/2 at low altitude, Lv = Lw = 875 ft above 2000 ft; note §2)."""
+    Lw = h/2 at low altitude, Lv = Lw = 875 ft above 2000 ft; MIL-HDBK-1797 as implemented by
+    Hakim & Arifianto 2018 and UASLab/OpenFlightAnalysis ``Core/Environment.py``)."""
     lu, lv, lw = _lengths_8785c_ft(max(h_agl_m / M_PER_FT, H_MIN_FT))
     if spec == "1797":
         lv, lw = lv / 2.0, lw / 2.0
@@ -193,10 +209,10 @@ def intensities_mps(h_agl_m: float, w20_mps: float, poe: float) -> tuple[float, 
 
 def sigma_p_radps(sigma_w_mps: float, lw_m: float, span_m: float) -> float:
     """The exact rms of the 8785C Phi_p: 0.9543 sigma_w / (Lw b^2)^(1/3) (8785C Lw)."""
-    return C_SIGMA_P * sigma_w_mps / (lw_m * span_m * span_m) ** (1.0 / 3.0)
+    return C_SIGMA_P * sigma_w_mps / float((lw_m * span_m * span_m) ** (1.0 / 3.0))
 
 
-# --- analytic spectra (one-sided, per rad/s; 8785C forms with 8785C lengths; note §1.1) -------
+# --- analytic spectra (one-sided, per rad/s; the MIL-F-8785C §3.7.2 forms with 8785C lengths) ---
 def analytic_psd_u(omega: np.ndarray, *, sigma_mps: float, length_m: float, tas_mps: float) -> np.ndarray:
     """Phi_u(omega) = sigma^2 (2L/(pi V)) / (1 + (L omega/V)^2)."""
     x = length_m * np.asarray(omega, dtype=float) / tas_mps
@@ -216,7 +232,7 @@ analytic_psd_w = analytic_psd_vw
 def analytic_psd_p(omega: np.ndarray, *, sigma_w_mps: float, lw_m: float, span_m: float, tas_mps: float) -> np.ndarray:
     """Phi_p(omega) = (sigma_w^2/(Lw V)) 0.8 (pi Lw/(4b))^(1/3) / (1 + (4b omega/(pi V))^2)."""
     om = np.asarray(omega, dtype=float)
-    c = 0.8 * (math.pi * lw_m / (4.0 * span_m)) ** (1.0 / 3.0)
+    c = 0.8 * float((math.pi * lw_m / (4.0 * span_m)) ** (1.0 / 3.0))
     return sigma_w_mps**2 / (lw_m * tas_mps) * c / (1.0 + (4.0 * span_m * om / (math.pi * tas_mps)) ** 2)
 
 
@@ -224,14 +240,14 @@ def analytic_psd_q(omega: np.ndarray, *, sigma_w_mps: float, lw_m: float, span_m
     """Phi_q(omega) = (omega/V)^2 / (1 + (4b omega/(pi V))^2) Phi_w(omega)."""
     om = np.asarray(omega, dtype=float)
     g = (om / tas_mps) ** 2 / (1.0 + (4.0 * span_m * om / (math.pi * tas_mps)) ** 2)
-    return g * analytic_psd_vw(om, sigma_mps=sigma_w_mps, length_m=lw_m, tas_mps=tas_mps)
+    return np.asarray(g * analytic_psd_vw(om, sigma_mps=sigma_w_mps, length_m=lw_m, tas_mps=tas_mps), dtype=float)
 
 
 def analytic_psd_r(omega: np.ndarray, *, sigma_v_mps: float, lv_m: float, span_m: float, tas_mps: float) -> np.ndarray:
     """Phi_r(omega) = (omega/V)^2 / (1 + (3b omega/(pi V))^2) Phi_v(omega)."""
     om = np.asarray(omega, dtype=float)
     g = (om / tas_mps) ** 2 / (1.0 + (3.0 * span_m * om / (math.pi * tas_mps)) ** 2)
-    return g * analytic_psd_vw(om, sigma_mps=sigma_v_mps, length_m=lv_m, tas_mps=tas_mps)
+    return np.asarray(g * analytic_psd_vw(om, sigma_mps=sigma_v_mps, length_m=lv_m, tas_mps=tas_mps), dtype=float)
 
 
 # --- exact discretisation -------------------------------------------------------------------
@@ -279,8 +295,9 @@ class Dryden:
     ``xu+ = e^(-T/tau) xu + sqrt(1 - e^(-2T/tau)) eta``, tau = Lu/V, and ``u_g = sigma_u xu``.
 
     **v, w** (8785C second-order form).  ``Hw(s) = sigma sqrt(tau/pi) (1 + sqrt3 tau s)/(1 + tau s)^2``
-    (tau = Lw/V) driven by white noise n of two-sided intensity pi (note §1.4: the spectra are
-    |H|^2 x one-sided PSD 1).  By partial fractions ``(1 + sqrt3 tau s)/(1 + tau s)^2 =
+    (tau = Lw/V) driven by white noise n of two-sided intensity pi (the spectra are |H|^2 times a
+    one-sided PSD of 1, which is a two-sided intensity of pi in the per-rad/s convention
+    sigma^2 = int_0^inf Phi d omega).  By partial fractions ``(1 + sqrt3 tau s)/(1 + tau s)^2 =
     sqrt3/(1 + tau s) + (1 - sqrt3)/(1 + tau s)^2``, so ``y = K (sqrt3 x1 + (1 - sqrt3) x2)`` with
     ``x1 = n/(1 + tau s)``, ``x2 = x1/(1 + tau s)``, K = sigma sqrt(tau/pi).  State form
     ``dx/dt = F x + G n``, ``F = (1/tau) [[-1, 0], [1, -1]]``, ``G = (1/tau) [1, 0]^T``.

@@ -41,6 +41,11 @@ E_WIND_RATE = 30
 N_ENV = 33
 
 GravityModel = Literal["constant", "inverse_square"]
+GRAVITY_MODELS: tuple[GravityModel, ...] = ("constant", "inverse_square")
+ISA_DEV_RANGE_K = (-100.0, 100.0)
+"""The ISA temperature deviations the physics accepts."""
+MAX_ORIGIN_LAT_DEG = 89.0
+"""The flat-Earth origin's latitude bound (east/west spacing degenerates at a pole)."""
 
 
 @dataclass(frozen=True)
@@ -86,16 +91,17 @@ def check_environment(e: np.ndarray) -> None:
         raise SimError(f"environment: g0 must be positive, got {e[E_G0]:g} m/s^2")
     if e[E_GRAVITY_KIND] == 1.0 and not (e[E_MU] > 0.0 and e[E_RADIUS] > 0.0):
         raise SimError(f"environment: inverse-square gravity needs mu > 0 and radius > 0 (got {e[E_MU]:g}, {e[E_RADIUS]:g})")
-    if not -100.0 <= e[E_ISA_DEV] <= 100.0:
-        raise SimError(f"environment: ISA deviation {e[E_ISA_DEV]:g} K is outside -100..100 K")
-    if abs(e[E_LAT0]) > np.radians(89.0):
-        raise SimError("environment: the origin latitude must be within +/-89 deg")
+    lo, hi = ISA_DEV_RANGE_K
+    if not lo <= e[E_ISA_DEV] <= hi:
+        raise SimError(f"environment: ISA deviation {e[E_ISA_DEV]:g} K is outside {lo:g}..{hi:g} K")
+    if abs(e[E_LAT0]) > np.radians(MAX_ORIGIN_LAT_DEG):
+        raise SimError(f"environment: the origin latitude must be within +/-{MAX_ORIGIN_LAT_DEG:g} deg")
 
 
 @kernel
 def gravity(env: np.ndarray, alt_m: float) -> float:
     """Magnitude of gravity (m/s^2, along +down) at geometric altitude ``alt_m``."""
     if env[E_GRAVITY_KIND] == 0.0:
-        return env[E_G0]
+        return float(env[E_G0])
     r = env[E_RADIUS] + alt_m
-    return env[E_MU] / (r * r)
+    return float(env[E_MU] / (r * r))

@@ -22,13 +22,15 @@ import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, Sequence, TypedDict
 
 import numpy as np
 
 from sim_core.environment.gust import CosineGust
 from sim_core.environment.microburst import Microburst
 from sim_core.environment.turbulence import DOCUMENTS, INTENSITIES, MAX_W20_MPS, POE_VALUES, Dryden, TurbulenceSpec
+from sim_core.environment.validate import in_range, tuple_field
+from sim_core.environment.vector import ISA_DEV_RANGE_K as ISA_DEV_RANGE_K  # re-exported (xplane.fake reads it here)
 from sim_core.environment.wind import (
     ALT_RANGE_M,
     MAX_LAYERS,
@@ -40,22 +42,24 @@ from sim_core.environment.wind import (
     mean_wind_ned,
 )
 from sim_core.errors import WeatherError
-from sim_core.tomlread import UNITS, Reader, load_toml
+from sim_core.tomlread import UNITS, Kind, Reader, load_toml, spelling
+from sim_core.units import P_SL
 
 Precipitation = Literal["none", "light", "moderate", "heavy"]
 PrecipitationType = Literal["rain", "snow"]
 CloudCover = Literal["few", "scattered", "broken", "overcast"]
-PRECIPITATIONS: tuple[str, ...] = ("none", "light", "moderate", "heavy")
-PRECIPITATION_TYPES: tuple[str, ...] = ("rain", "snow")
-CLOUD_COVERS: tuple[str, ...] = ("few", "scattered", "broken", "overcast")
+PRECIPITATIONS: tuple[Precipitation, ...] = ("none", "light", "moderate", "heavy")
+PRECIPITATION_TYPES: tuple[PrecipitationType, ...] = ("rain", "snow")
+CLOUD_COVERS: tuple[CloudCover, ...] = ("few", "scattered", "broken", "overcast")
 THUNDERSTORMS: tuple[str, ...] = ("none", "light", "moderate", "severe")  # index = level 0..3
 
-ISA_DEV_RANGE_K = (-100.0, 100.0)  # as environment.check_environment
 QNH_RANGE_PA = (85000.0, 110000.0)  # records: 870 hPa (Typhoon Tip, 1979), 1084.8 hPa (Tosontsengel, 2001)
 VISIBILITY_RANGE_M = (0.0, 100000.0)
 CLOUD_RANGE_M = (-1000.0, 30000.0)
 MAX_CLOUD_LAYERS = 3  # X-Plane 10, 11 and 12 all have three cloud layers
-STANDARD_QNH_PA = 101325.0  # ISO 2533:1975 sea-level pressure
+STANDARD_QNH_PA = P_SL
+"""The standard altimeter setting: the standard sea-level pressure (U.S. Standard Atmosphere 1976)."""
+DEFAULT_VISIBILITY_M = 40000.0
 PRESETS_RESOURCE = "environment/data/weather_presets.toml"
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 
@@ -70,18 +74,11 @@ class CloudLayer:
 
     def __post_init__(self) -> None:
         for name in ("base_m", "tops_m"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not CLOUD_RANGE_M[0] <= v <= CLOUD_RANGE_M[1]:
-                raise WeatherError(f"cloud layer: {name} must be within {CLOUD_RANGE_M[0]:g}..{CLOUD_RANGE_M[1]:g} m, got {v!r}")
+            in_range("cloud layer", name, getattr(self, name), CLOUD_RANGE_M, "m")
         if not self.tops_m > self.base_m:
             raise WeatherError(f"cloud layer: tops {self.tops_m:g} m are not above the base {self.base_m:g} m")
         if self.cover not in CLOUD_COVERS:
             raise WeatherError(f"cloud layer: cover {self.cover!r} is not one of {', '.join(map(repr, CLOUD_COVERS))}")
-
-
-def _in(name: str, v: Any, lo: float, hi: float, unit: str) -> None:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
-        raise WeatherError(f"weather: {name} must be within {lo:g}..{hi:g} {unit}, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -92,7 +89,7 @@ class WeatherSpec:
     turbulence: TurbulenceSpec = field(default_factory=TurbulenceSpec)
     isa_dev_k: float = 0.0
     qnh_pa: float = STANDARD_QNH_PA
-    visibility_m: float = 40000.0
+    visibility_m: float = DEFAULT_VISIBILITY_M
     precipitation: Precipitation = "none"
     precipitation_type: PrecipitationType = "rain"
     clouds: tuple[CloudLayer, ...] = ()
@@ -102,9 +99,9 @@ class WeatherSpec:
     def __post_init__(self) -> None:
         if not isinstance(self.wind, WindProfile) or not isinstance(self.turbulence, TurbulenceSpec):
             raise WeatherError("weather: wind must be a WindProfile and turbulence a TurbulenceSpec")
-        _in("isa_dev_k", self.isa_dev_k, *ISA_DEV_RANGE_K, "K")
-        _in("qnh_pa", self.qnh_pa, *QNH_RANGE_PA, "Pa")
-        _in("visibility_m", self.visibility_m, *VISIBILITY_RANGE_M, "m")
+        in_range("weather", "isa_dev_k", self.isa_dev_k, ISA_DEV_RANGE_K, "K")
+        in_range("weather", "qnh_pa", self.qnh_pa, QNH_RANGE_PA, "Pa")
+        in_range("weather", "visibility_m", self.visibility_m, VISIBILITY_RANGE_M, "m")
         if self.precipitation not in PRECIPITATIONS:
             raise WeatherError(f"weather: precipitation {self.precipitation!r} is not one of {', '.join(map(repr, PRECIPITATIONS))}")
         if self.precipitation_type not in PRECIPITATION_TYPES:
@@ -113,11 +110,7 @@ class WeatherSpec:
             )
         if isinstance(self.thunderstorm, bool) or not isinstance(self.thunderstorm, int) or not 0 <= self.thunderstorm <= 3:
             raise WeatherError(f"weather: thunderstorm must be an integer 0..3 (none, light, moderate, severe), got {self.thunderstorm!r}")
-        if not isinstance(self.clouds, tuple):
-            object.__setattr__(self, "clouds", tuple(self.clouds))
-        if len(self.clouds) > MAX_CLOUD_LAYERS:
-            raise WeatherError(f"weather: {len(self.clouds)} cloud layers; at most {MAX_CLOUD_LAYERS} are allowed")
-        for i, c in enumerate(self.clouds):
+        for i, c in enumerate(tuple_field(self, "clouds", most=MAX_CLOUD_LAYERS, label="weather", what="cloud layers")):
             if not isinstance(c, CloudLayer):
                 raise WeatherError(f"weather: cloud layer {i} is not a CloudLayer")
             if i > 0 and not c.base_m > self.clouds[i - 1].base_m:
@@ -125,7 +118,7 @@ class WeatherSpec:
 
 
 # --- the mapping form -------------------------------------------------------------------------
-def weather_from_mapping(data: dict[str, Any], where: str) -> WeatherSpec:
+def weather_from_mapping(data: object, where: str) -> WeatherSpec:
     """Read a weather mapping (unit-suffixed keys); ``where`` prefixes every error message."""
     return _read(Reader(data, "", where or "weather", WeatherError))
 
@@ -139,18 +132,17 @@ def _layer(r: Reader, *, surface: bool) -> WindLayer:
 
 
 def _turbulence(r: Reader) -> TurbulenceSpec:
-    spec = r.str("spec", "8785c", choices=DOCUMENTS)
-    intensity = r.str("intensity", "none", choices=INTENSITIES)
+    spec = r.choice("spec", DOCUMENTS, "8785c")
+    intensity = r.choice("intensity", INTENSITIES, "none")
     seed = r.int("seed", 0, lo=0)
-    w20 = r.quantity("w20", "speed", lo=0.0, hi=MAX_W20_MPS) if r.unit_key("w20", "speed", required=False) else None
+    w20 = r.optional_quantity("w20", "speed", lo=0.0, hi=MAX_W20_MPS)
     poe = r.number("poe") if r.has("poe") else None
     if poe is not None and not any(math.isclose(poe, v, rel_tol=1e-9) for v in POE_VALUES):
         r.fail(f"{poe:g} is not one of {', '.join(f'{v:g}' for v in POE_VALUES)}", "poe")
     try:
-        out = TurbulenceSpec(spec=spec, intensity=intensity, w20_mps=w20, poe=poe, seed=seed)  # type: ignore[arg-type]
+        out = TurbulenceSpec(spec=spec, intensity=intensity, w20_mps=w20, poe=poe, seed=seed)
     except WeatherError as exc:  # the combination is wrong (intensity and w20/poe, or only one of w20/poe)
         r.fail(str(exc).removeprefix("turbulence: "))
-        raise
     r.done()
     return out
 
@@ -158,56 +150,67 @@ def _turbulence(r: Reader) -> TurbulenceSpec:
 def _read(r: Reader) -> WeatherSpec:
     isa = r.quantity("isa_dev", "temperature_delta", 0.0, lo=ISA_DEV_RANGE_K[0], hi=ISA_DEV_RANGE_K[1])
     qnh = r.quantity("qnh", "pressure", STANDARD_QNH_PA, lo=QNH_RANGE_PA[0], hi=QNH_RANGE_PA[1])
-    vis = r.quantity("visibility", "distance", 40000.0, lo=VISIBILITY_RANGE_M[0], hi=VISIBILITY_RANGE_M[1])
-    precip = r.str("precipitation", "none", choices=PRECIPITATIONS)
-    ptype = r.str("precipitation_type", "rain", choices=PRECIPITATION_TYPES)
+    vis = r.quantity("visibility", "distance", DEFAULT_VISIBILITY_M, lo=VISIBILITY_RANGE_M[0], hi=VISIBILITY_RANGE_M[1])
+    precip = r.choice("precipitation", PRECIPITATIONS, "none")
+    ptype = r.choice("precipitation_type", PRECIPITATION_TYPES, "rain")
     thunder = r.int("thunderstorm", 0, lo=0)
     if thunder > 3:
         r.fail(f"must be 0..3 (none, light, moderate, severe), got {thunder}", "thunderstorm")
-    sr = r.table("surface", required=False)
-    surface = _layer(sr, surface=True) if sr is not None else None
-    layer_readers = r.tables("layers")
-    if len(layer_readers) > MAX_LAYERS:
-        r.fail(f"{len(layer_readers)} layers; at most {MAX_LAYERS} are allowed", "layers")
-    layers = []
-    for i, lr in enumerate(layer_readers):
-        layer = _layer(lr, surface=False)
-        if layers and not layer.alt_m > layers[-1].alt_m:
-            key = lr.unit_key("alt", "length")[0]  # type: ignore[index]
-            lr.fail(f"wind layer {i}: altitude {layer.alt_m:g} m is not above layer {i - 1}'s {layers[-1].alt_m:g} m", key)
-        layers.append(layer)
-    tr = r.table("turbulence", required=False)
-    turbulence = _turbulence(tr) if tr is not None else TurbulenceSpec()
-    clouds = []
-    cloud_readers = r.tables("clouds")
-    if len(cloud_readers) > MAX_CLOUD_LAYERS:
-        r.fail(f"{len(cloud_readers)} cloud layers; at most {MAX_CLOUD_LAYERS} are allowed", "clouds")
-    for i, cr in enumerate(cloud_readers):
-        base = cr.quantity("base", "length", lo=CLOUD_RANGE_M[0], hi=CLOUD_RANGE_M[1])
-        tops = cr.quantity("tops", "length", lo=CLOUD_RANGE_M[0], hi=CLOUD_RANGE_M[1])
-        cover = cr.str("cover", choices=CLOUD_COVERS)
-        if not tops > base:
-            cr.fail(f"tops ({tops:g} m) must be above the base ({base:g} m)", cr.unit_key("tops", "length")[0])  # type: ignore[index]
-        if clouds and not base > clouds[-1].base_m:
-            cr.fail(f"base {base:g} m is not above cloud layer {i - 1}'s {clouds[-1].base_m:g} m", cr.unit_key("base", "length")[0])  # type: ignore[index]
-        cr.done()
-        clouds.append(CloudLayer(base_m=base, tops_m=tops, cover=cover))  # type: ignore[arg-type]
+    surface = r.read_optional("surface", _surface_layer, None)
+    layers = _layers(r)
+    turbulence = r.read_optional("turbulence", _turbulence, TurbulenceSpec())
+    clouds = _clouds(r)
     r.done()
     try:
         return WeatherSpec(
-            wind=WindProfile(layers=tuple(layers), surface=surface),
+            wind=WindProfile(layers=layers, surface=surface),
             turbulence=turbulence,
             isa_dev_k=isa,
             qnh_pa=qnh,
             visibility_m=vis,
-            precipitation=precip,  # type: ignore[arg-type]
-            precipitation_type=ptype,  # type: ignore[arg-type]
-            clouds=tuple(clouds),
+            precipitation=precip,
+            precipitation_type=ptype,
+            clouds=clouds,
             thunderstorm=thunder,
         )
     except WeatherError as exc:  # unreachable when the checks above are complete; keeps the path
         r.fail(str(exc))
-        raise
+
+
+def _surface_layer(r: Reader) -> WindLayer:
+    return _layer(r, surface=True)
+
+
+def _layers(r: Reader) -> tuple[WindLayer, ...]:
+    """The wind layers aloft, strictly increasing in altitude."""
+    readers = r.tables("layers", most=MAX_LAYERS, what="layers")
+    layers: list[WindLayer] = []
+    for i, lr in enumerate(readers):
+        layer = _layer(lr, surface=False)
+        if layers and not layer.alt_m > layers[-1].alt_m:
+            lr.fail(
+                f"wind layer {i}: altitude {layer.alt_m:g} m is not above layer {i - 1}'s {layers[-1].alt_m:g} m",
+                lr.unit_key("alt", "length")[0],
+            )
+        layers.append(layer)
+    return tuple(layers)
+
+
+def _clouds(r: Reader) -> tuple[CloudLayer, ...]:
+    """The cloud layers, bases strictly increasing."""
+    readers = r.tables("clouds", most=MAX_CLOUD_LAYERS, what="cloud layers")
+    clouds: list[CloudLayer] = []
+    for i, cr in enumerate(readers):
+        base = cr.quantity("base", "length", lo=CLOUD_RANGE_M[0], hi=CLOUD_RANGE_M[1])
+        tops = cr.quantity("tops", "length", lo=CLOUD_RANGE_M[0], hi=CLOUD_RANGE_M[1])
+        cover = cr.choice("cover", CLOUD_COVERS)
+        if not tops > base:
+            cr.fail(f"tops ({tops:g} m) must be above the base ({base:g} m)", cr.unit_key("tops", "length")[0])
+        if clouds and not base > clouds[-1].base_m:
+            cr.fail(f"base {base:g} m is not above cloud layer {i - 1}'s {clouds[-1].base_m:g} m", cr.unit_key("base", "length")[0])
+        cr.done()
+        clouds.append(CloudLayer(base_m=base, tops_m=tops, cover=cover))
+    return tuple(clouds)
 
 
 def weather_to_mapping(spec: WeatherSpec) -> dict[str, Any]:
@@ -234,19 +237,40 @@ def weather_to_mapping(spec: WeatherSpec) -> dict[str, Any]:
     return out
 
 
+class CatalogueEntry(TypedDict):
+    """One weather parameter of the mapping form, as :func:`catalogue` lists it (for the wire)."""
+
+    name: str
+    key: str
+    unit: str
+    units: list[str]
+    min: float | None
+    max: float | None
+    choices: list[str | float] | None
+    default: str | float | None
+    max_items: int | None
+    help: str
+
+
 def _entry(
-    name: str, kind: str | None, lo: Any, hi: Any, default: Any, help_: str, *, choices: Any = None, max_items: int | None = None
-) -> dict[str, Any]:
-    units = list(UNITS[kind]) if kind is not None else []
-    unit = next((u for u in units if UNITS[kind][u] == 1.0), "") if kind is not None else ""  # the SI one
-    base = name.rsplit(".", 1)[-1]
+    name: str,
+    kind: Kind | None,
+    help_: str,
+    *,
+    bounds: tuple[float, float] | None = None,
+    default: str | float | None = None,
+    choices: Sequence[str | float] | None = None,
+    max_items: int | None = None,
+) -> CatalogueEntry:
+    units = UNITS[kind] if kind is not None else {}
+    unit = next((u for u, factor in units.items() if factor == 1.0), "")  # the SI one
     return {
         "name": name,
-        "key": f"{base}_{unit}" if unit else base,
+        "key": spelling(name.rsplit(".", 1)[-1], unit),
         "unit": unit,
-        "units": units,
-        "min": lo,
-        "max": hi,
+        "units": list(units),
+        "min": bounds[0] if bounds is not None else None,
+        "max": bounds[1] if bounds is not None else None,
         "choices": list(choices) if choices is not None else None,
         "default": default,
         "max_items": max_items,
@@ -254,41 +278,40 @@ def _entry(
     }
 
 
-def catalogue() -> list[dict[str, Any]]:
+def catalogue() -> list[CatalogueEntry]:
     """Every weather parameter of the mapping form: ``name`` (dotted path; ``[]`` marks an item of
     a list of at most ``max_items``), ``key`` (its SI spelling), ``unit`` (SI suffix), ``units``
     (every accepted suffix), ``min``/``max`` (SI), ``choices``, ``default`` and ``help``."""
-    seed_max = 2**63 - 1
+    direction = (0.0, TWO_PI)
     return [
-        _entry("isa_dev", "temperature_delta", *ISA_DEV_RANGE_K, 0.0, "ISA temperature deviation"),
-        _entry("qnh", "pressure", *QNH_RANGE_PA, STANDARD_QNH_PA, "altimeter setting (QNH)"),
-        _entry("visibility", "distance", *VISIBILITY_RANGE_M, 40000.0, "visibility (state only)"),
-        _entry("precipitation", None, None, None, "none", "precipitation intensity (state only)", choices=PRECIPITATIONS),
-        _entry("precipitation_type", None, None, None, "rain", "precipitation type (state only)", choices=PRECIPITATION_TYPES),
-        _entry("thunderstorm", None, 0, 3, 0, "thunderstorm level: 0 none, 1 light, 2 moderate, 3 severe (state only)", choices=range(4)),
-        _entry("surface.from", "angle", 0.0, TWO_PI, None, "surface wind (at 20 ft AGL): direction it blows FROM, true"),
-        _entry("surface.speed", "speed", 0.0, MAX_WIND_MPS, None, "surface wind (at 20 ft AGL) speed; log profile below"),
-        _entry("layers[].alt", "length", *ALT_RANGE_M, None, "wind layer altitude (MSL), strictly increasing", max_items=MAX_LAYERS),
-        _entry("layers[].from", "angle", 0.0, TWO_PI, None, "wind layer: direction it blows FROM, true", max_items=MAX_LAYERS),
-        _entry("layers[].speed", "speed", 0.0, MAX_WIND_MPS, None, "wind layer speed", max_items=MAX_LAYERS),
-        _entry("turbulence.spec", None, None, None, "8785c", "document for the scale lengths (same turbulence)", choices=DOCUMENTS),
-        _entry("turbulence.intensity", None, None, None, "none", "category (or give w20 and poe instead)", choices=INTENSITIES),
-        _entry("turbulence.w20", "speed", 0.0, MAX_W20_MPS, None, "wind at 20 ft setting the low-altitude intensity (with poe)"),
+        _entry("isa_dev", "temperature_delta", "ISA temperature deviation", bounds=ISA_DEV_RANGE_K, default=0.0),
+        _entry("qnh", "pressure", "altimeter setting (QNH)", bounds=QNH_RANGE_PA, default=STANDARD_QNH_PA),
+        _entry("visibility", "distance", "visibility (state only)", bounds=VISIBILITY_RANGE_M, default=DEFAULT_VISIBILITY_M),
+        _entry("precipitation", None, "precipitation intensity (state only)", default="none", choices=PRECIPITATIONS),
+        _entry("precipitation_type", None, "precipitation type (state only)", default="rain", choices=PRECIPITATION_TYPES),
         _entry(
-            "turbulence.poe",
-            "dimensionless",
+            "thunderstorm",
             None,
-            None,
-            None,
-            "probability of exceedance, high-altitude row (with w20)",
-            choices=POE_VALUES,
+            "thunderstorm level: 0 none, 1 light, 2 moderate, 3 severe (state only)",
+            bounds=(0, len(THUNDERSTORMS) - 1),
+            default=0,
+            choices=range(len(THUNDERSTORMS)),
         ),
-        _entry("turbulence.seed", None, 0, seed_max, 0, "random seed (same seed, same turbulence)"),
-        _entry("clouds[].base", "length", *CLOUD_RANGE_M, None, "cloud base (MSL), increasing (state only)", max_items=MAX_CLOUD_LAYERS),
+        _entry("surface.from", "angle", "surface wind (at 20 ft AGL): direction it blows FROM, true", bounds=direction),
+        _entry("surface.speed", "speed", "surface wind (at 20 ft AGL) speed; log profile below", bounds=(0.0, MAX_WIND_MPS)),
+        _entry("layers[].alt", "length", "wind layer altitude (MSL), strictly increasing", bounds=ALT_RANGE_M, max_items=MAX_LAYERS),
+        _entry("layers[].from", "angle", "wind layer: direction it blows FROM, true", bounds=direction, max_items=MAX_LAYERS),
+        _entry("layers[].speed", "speed", "wind layer speed", bounds=(0.0, MAX_WIND_MPS), max_items=MAX_LAYERS),
+        _entry("turbulence.spec", None, "document for the scale lengths (same turbulence)", default="8785c", choices=DOCUMENTS),
+        _entry("turbulence.intensity", None, "category (or give w20 and poe instead)", default="none", choices=INTENSITIES),
+        _entry("turbulence.w20", "speed", "wind at 20 ft setting the low-altitude intensity (with poe)", bounds=(0.0, MAX_W20_MPS)),
+        _entry("turbulence.poe", "dimensionless", "probability of exceedance, high-altitude row (with w20)", choices=POE_VALUES),
+        _entry("turbulence.seed", None, "random seed (same seed, same turbulence)", bounds=(0, 2**63 - 1), default=0),
+        _entry("clouds[].base", "length", "cloud base (MSL), increasing (state only)", bounds=CLOUD_RANGE_M, max_items=MAX_CLOUD_LAYERS),
         _entry(
-            "clouds[].tops", "length", *CLOUD_RANGE_M, None, "cloud tops (MSL), above the base (state only)", max_items=MAX_CLOUD_LAYERS
+            "clouds[].tops", "length", "cloud tops (MSL), above the base (state only)", bounds=CLOUD_RANGE_M, max_items=MAX_CLOUD_LAYERS
         ),
-        _entry("clouds[].cover", None, None, None, None, "cloud cover (state only)", choices=CLOUD_COVERS, max_items=MAX_CLOUD_LAYERS),
+        _entry("clouds[].cover", None, "cloud cover (state only)", choices=CLOUD_COVERS, max_items=MAX_CLOUD_LAYERS),
     ]
 
 

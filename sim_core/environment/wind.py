@@ -1,15 +1,16 @@
 """The mean wind: a surface wind with the MIL-F-8785C logarithmic profile, and layers aloft.
 
-Conventions (design.md): SI, NED, the wind vector points where the air goes, and a meteorological
-direction ``from_rad`` is where the wind blows FROM (true), so a wind from 270 deg blows towards the
-east: ``wind_ned = (-s cos(from), -s sin(from), 0)``.
+Conventions (``docs/signals.md``): SI, NED, the wind vector points where the air goes, and a
+meteorological direction ``from_rad`` is where the wind blows FROM (true), so a wind from 270 deg
+blows towards the east: ``wind_ned = (-s cos(from), -s sin(from), 0)``.
 
 The profile, by altitude:
 
 * the surface wind is given at 20 ft (6.096 m) above the terrain (MIL-F-8785C's W20).  Below that
   it follows the MIL-F-8785C §3.7.3 logarithmic profile ``u(h) = W20 ln(h/z0) / ln(20 ft/z0)``
-  with ``z0 = 0.15 ft`` (Category C, terminal flight phases; see reference/turbulence.md §5), and it
-  is zero at and below ``z0``.  The direction does not change below 20 ft;
+  with ``z0 = 0.15 ft`` (Category C, terminal flight phases; the form and value the MathWorks
+  Aerospace Blockset "Wind Shear Model" implements from 8785C), and it is zero at and below
+  ``z0``.  The direction does not change below 20 ft;
 * between the surface wind (at terrain + 20 ft) and the layers, and between layers, the NED wind
   *vector* is interpolated linearly in altitude (a shear; interpolating the vector, not speed and
   direction, keeps a reversal through calm well defined);
@@ -26,14 +27,14 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
+from sim_core.environment.validate import finite_fields, tuple_field
 from sim_core.errors import WeatherError
 from sim_core.units import M_PER_FT
 
 SURFACE_REF_AGL_M = 20.0 * M_PER_FT
 """Height of the surface wind W20 above the terrain: 20 ft (MIL-F-8785C §3.7.3)."""
 Z0_M = 0.15 * M_PER_FT
-"""Surface roughness length of the log profile, 0.15 ft for Category C (MIL-F-8785C §3.7.3;
-reference/turbulence.md §5)."""
+"""Surface roughness length of the log profile, 0.15 ft for Category C (MIL-F-8785C §3.7.3)."""
 MAX_LAYERS = 13
 """At most 13 layers aloft: X-Plane 12's ``sim/weather/region`` has 13 wind levels."""
 MAX_WIND_MPS = 150.0
@@ -59,10 +60,7 @@ class WindLayer:
 
 
 def _check_layer(layer: WindLayer, label: str) -> None:
-    for name in ("alt_m", "from_rad", "speed_mps"):
-        v = getattr(layer, name)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise WeatherError(f"{label}: {name} must be a finite number, got {v!r}")
+    finite_fields(layer, ("alt_m", "from_rad", "speed_mps"), label)
     if not 0.0 <= layer.speed_mps <= MAX_WIND_MPS:
         raise WeatherError(f"{label}: speed {layer.speed_mps:g} m/s is outside 0..{MAX_WIND_MPS:g} m/s")
     if not 0.0 <= layer.from_rad <= TWO_PI * (1.0 + 1e-12):
@@ -82,11 +80,7 @@ class WindProfile:
     _vecs: tuple[tuple[float, float, float], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.layers, tuple):
-            object.__setattr__(self, "layers", tuple(self.layers))
-        if len(self.layers) > MAX_LAYERS:
-            raise WeatherError(f"wind: {len(self.layers)} layers; at most {MAX_LAYERS} are allowed")
-        for i, layer in enumerate(self.layers):
+        for i, layer in enumerate(tuple_field(self, "layers", most=MAX_LAYERS, label="wind", what="layers")):
             if not isinstance(layer, WindLayer):
                 raise WeatherError(f"wind layer {i}: expected a WindLayer, got {type(layer).__name__}")
             _check_layer(layer, f"wind layer {i}")

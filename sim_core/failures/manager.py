@@ -14,13 +14,16 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sim_core.environment.atmosphere import cas_from_impact_pressure, impact_pressure
 from sim_core.errors import FailureError
 from sim_core.failures.catalogue import FailureDef, FailureSpec, empty_overrides, failure_to_mapping
+
+if TYPE_CHECKING:
+    from sim_core.aircraft.model import KernelModel
 
 
 @dataclass
@@ -76,7 +79,7 @@ class FailureManager:
         elif t.kind == "after":
             fire = t_s + float(t.after_s or 0.0)
         uid = self._next_uid
-        if t.kind == "random":
+        if t.kind == "random" and t.mtbf_s is not None:  # kind "random" means mtbf_s is given
             # no seed given: one from the failure's number, so two random failures differ
             rng = np.random.default_rng(t.seed if t.seed is not None else 7919 * uid)
             fire = t_s + float(rng.exponential(t.mtbf_s))
@@ -294,7 +297,7 @@ class FailureManager:
         self.armed, self.active, self._next_uid = s["armed"], s["active"], s["next"]
 
 
-def control_derivatives(sim_model: Any, alpha_rad: float, mach: float, surf: np.ndarray) -> dict[str, float]:
+def control_derivatives(sim_model: KernelModel, alpha_rad: float, mach: float, surf: np.ndarray) -> dict[str, float]:
     """``cm_elevator``, ``cl_elevator`` and ``cl_flap`` (per rad) of a compiled model by central
     differences of its aerodynamic coefficients at ``alpha_rad``, ``mach`` and the surface
     positions ``surf``.  Lift is the stability-axis CL, or -CZ for body-axis force data (the

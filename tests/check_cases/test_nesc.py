@@ -1,6 +1,8 @@
 """NESC 6-DOF check cases 2 and 4 (NASA/TM-2015-218675), flown through ``ftelab run`` with the
 scenario files beside this test, as a user would; compared with SIM 05's reference trajectories
-(``tests/data``) under the mapping of ``../shared/reference/verification.md``."""
+(``tests/data``) mapped onto our flat, non-rotating Earth: case 4 (over a round, non-rotating Earth)
+is exactly a vertical fall with g = mu/(R + h)^2; in case 2 only the rotation is compared, after
+turning our attitude into the reference's Earth-fixed NED frame (TM Vol. I: a rotating Earth)."""
 
 from __future__ import annotations
 
@@ -78,7 +80,8 @@ def test_case04_atmosphere_along_the_fall(case04: dict[str, np.ndarray]) -> None
 def test_case02_tumbling_brick_rates_and_attitude(case02: dict[str, np.ndarray]) -> None:
     """Oracle: NESC case 2, SIM 05 (torque-free tumbling brick).  Body rates within 1e-3 deg/s;
     Euler angles within 0.01 deg after turning our flat-earth attitude into the reference's
-    Earth-fixed NED frame, which rotates by omega t about the local north axis (verification.md)."""
+    Earth-fixed NED frame, which rotates by omega t about the local north axis (the reference sims fly
+    over the rotating Earth of NASA/TM-2015-218675; at the equator its axis is the local north)."""
     ref = read_csv(DATA / "case02_tumbling_brick_no_damping_sim05_1p0s.csv")
     for ours, theirs in (("p_radps", "Roll"), ("q_radps", "Pitch"), ("r_radps", "Yaw")):
         err = np.abs(np.degrees(case02[ours]) - ref[f"bodyAngularRateWrtEi_deg_s_{theirs}"])

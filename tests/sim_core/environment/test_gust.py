@@ -12,7 +12,7 @@ from sim_core.errors import WeatherError
 
 @pytest.mark.parametrize("shape", ["full", "hold"])
 def test_rise_matches_8785c(shape: str) -> None:
-    """Oracle: MIL-F-8785C §3.7.4 as implemented by MATLAB's Discrete Wind Gust block (note §4):
+    """Oracle: MIL-F-8785C §3.7.4 as implemented by MATLAB's Discrete Wind Gust Model block:
     v(x) = (vm/2)(1 - cos(pi x/dm)) on 0..dm; 0 before; the peak is vm at x = dm; vm/2 at dm/2;
     (1 - cos(pi/4))/2 = 0.14645 vm at dm/4."""
     g = CosineGust(amplitude_mps=6.0, length_m=120.0, axis="w", shape=shape)  # type: ignore[arg-type]
@@ -31,7 +31,7 @@ def test_hold_holds() -> None:
 
 
 def test_full_falls_back_and_ends() -> None:
-    """Oracle: the full 1-cosine over 2 dm (14 CFR 25.341(a), note §4): symmetric about dm, zero
+    """Oracle: the full 1-cosine over 2 dm (14 CFR 25.341(a)): symmetric about dm, zero
     and done at 2 dm."""
     g = CosineGust(amplitude_mps=5.0, length_m=100.0, axis="v")
     for x in (10.0, 37.0, 80.0):
@@ -54,6 +54,7 @@ def test_full_falls_back_and_ends() -> None:
     ],
 )
 def test_bad_gusts(kwargs: dict, words: str) -> None:
-    """Oracle: design.md: a bad value is an error naming what is wrong."""
+    """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
+    naming what is wrong."""
     with pytest.raises(WeatherError, match=words):
         CosineGust(**kwargs)

@@ -1,4 +1,4 @@
-"""The Oseguera-Bowles downburst (NASA TM-100632, 1988; note §5)."""
+"""The Oseguera-Bowles downburst (NASA TM-100632, 1988)."""
 
 from __future__ import annotations
 
@@ -11,10 +11,12 @@ from sim_core.environment.microburst import G_PEAK, R_PEAK_FACTOR, Microburst
 from sim_core.errors import WeatherError
 
 
-def test_note_example() -> None:
-    """Oracle: the note's §5 illustration (sympy there): R = 1000 m, z* = 600 m, eps = 60 m and
-    u_max = 20 m/s give lambda = 0.0899 1/s, h_m = 153.5 m, the peak at r = 1121 m, and
-    w(0, 300 m) = -15.9 m/s (a downdraft: +15.9 m/s down in NED)."""
+def test_worked_example() -> None:
+    """Oracle: the TM-100632 equations worked by hand: R = 1000 m, z* = 600 m, eps = 60 m and
+    u_max = 20 m/s give h_m = eps z* ln(z*/eps)/(z* - eps) = 153.5 m, lambda = u_max / (0.5 R 0.6382
+    (e^(-h_m/z*) - e^(-h_m/eps))) = 0.0899 1/s, the peak at r = 1.1209 R = 1121 m, and
+    w(0, 300 m) = -lambda (eps (e^-5 - 1) - z* (e^-0.5 - 1)) = -15.9 m/s (a downdraft: +15.9 m/s
+    down in NED)."""
     mb = Microburst(north_m=0.0, east_m=0.0, radius_m=1000.0, u_max_mps=20.0)
     assert mb.lambda_ps == pytest.approx(0.0899, abs=5e-5)
     assert mb.h_peak_m == pytest.approx(153.5, abs=0.05)
@@ -24,8 +26,9 @@ def test_note_example() -> None:
 
 
 def test_peak_outflow_is_u_max() -> None:
-    """Oracle: the derivation (note §5): the outflow peaks at r = 1.1209 R and h_m = eps z* ln(z*/eps)
-    /(z* - eps) with the value u_max; a grid search over r and h finds no larger outflow."""
+    """Oracle: first principles (where the derivatives of the TM-100632 outflow vanish): it peaks at
+    r = 1.1209 R (where (1 - e^(-x^2))/x is largest) and h_m = eps z* ln(z*/eps)/(z* - eps), with the
+    value u_max; a grid search over r and h finds no larger outflow."""
     mb = Microburst(north_m=500.0, east_m=-300.0, radius_m=800.0, u_max_mps=25.0, z_star_m=900.0, eps_m=45.0)
     h_m = 45.0 * 900.0 * math.log(900.0 / 45.0) / (900.0 - 45.0)
     assert mb.h_peak_m == pytest.approx(h_m, rel=1e-12)
@@ -78,7 +81,8 @@ def test_directions() -> None:
     ],
 )
 def test_bad_microbursts(kwargs: dict, words: str) -> None:
-    """Oracle: design.md: a bad value is an error naming what is wrong (eps < z*, R > 0, ...)."""
+    """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
+    naming what is wrong (eps < z*, R > 0, ...)."""
     base = {"north_m": 0.0, "east_m": 0.0, "radius_m": 1000.0, "u_max_mps": 20.0}
     with pytest.raises(WeatherError, match=words):
         Microburst(**{**base, **kwargs})

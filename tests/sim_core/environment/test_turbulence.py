@@ -1,9 +1,11 @@
 """Dryden turbulence: scale lengths and intensities, the exact discretisation, statistics and PSD.
 
-The research note reference/turbulence.md (cited "note §n") gives the reference values and the
-verification method (§3); statistical tolerances are derived from its formula
-rel.std(sigma^2 estimate) = sqrt(2 T_rho / T_run), T_rho = L/V for u and 0.625 L/V for v and w, with
-fixed seeds so the outcome is deterministic.
+Reference values are those of MIL-F-8785C (5 Nov 1980) §3.7 and its Figs. 7, 10 and 11, evaluated
+at the tested heights; statistical tolerances follow from first principles: for a Gaussian process
+the time average of x^2 over T_run has the relative standard deviation sqrt(2 T_rho / T_run), with
+T_rho the integral of the squared autocorrelation over all lags (Bendat & Piersol, *Random Data*,
+the random error of mean-square estimates): T_rho = L/V for u (rho = e^(-V tau/L)) and 0.625 L/V
+for v and w (rho = (1 - V tau/2L) e^(-V tau/L)).  Fixed seeds make the outcome deterministic.
 """
 
 from __future__ import annotations
@@ -47,8 +49,9 @@ C_OUT = np.array([SQ3, 1.0 - SQ3])  # y = sigma (sqrt3 x1 + (1 - sqrt3) x2)
     [(10, 1.963, 75.6), (50, 1.839, 310.8), (100, 1.716, 505.2), (200, 1.537, 725.8), (500, 1.236, 944.7), (1000, 1.000, 1000.0)],
 )
 def test_low_altitude_reference_table(h_ft: float, ratio: float, lu_ft: float) -> None:
-    """Oracle: the note's §2 table of sigma_u/sigma_w and Lu (MIL-F-8785C Figs. 10-11), to its
-    printed precision (half a unit of the last digit); Lw = h (8785C)."""
+    """Oracle: MIL-F-8785C Figs. 10-11 (pp. 55-56): sigma_u/sigma_w = 1/(0.177 + 0.000823 h)^0.4
+    and Lu = h/(0.177 + 0.000823 h)^1.2, evaluated by hand at these heights to the digits given
+    (half a unit of the last digit); Lw = h (8785C)."""
     su, sv, sw = intensities_mps(h_ft * FT, 30.0 * KT, 1e-3)
     lu, lv, lw = scale_lengths_m(h_ft * FT, "8785c")
     assert abs(su / sw - ratio) <= 5e-4 and sv == su
@@ -57,7 +60,8 @@ def test_low_altitude_reference_table(h_ft: float, ratio: float, lu_ft: float) -
 
 
 def test_1797_lengths_are_half_of_8785c_for_v_and_w() -> None:
-    """Oracle: note §1.1-§2: MIL-HDBK-1797 states Lw = h/2 and Lv = Lu/2 at low altitude and
+    """Oracle: MIL-HDBK-1797 (as implemented by Hakim & Arifianto, J. Phys. Conf. Ser. 1005 012017,
+    2018, and UASLab/OpenFlightAnalysis): Lw = h/2 and Lv = Lu/2 at low altitude and
     Lu = 2Lv = 2Lw = 1750 ft above 2000 ft; its spectrum with these lengths is the 8785C one with
     L(8785C) = 2 L(1797), which is what the filter uses."""
     for h_ft in (10.0, 100.0, 700.0, 1500.0, 2000.0, 5000.0, 30000.0):
@@ -71,8 +75,8 @@ def test_1797_lengths_are_half_of_8785c_for_v_and_w() -> None:
 
 
 def test_spectra_of_both_documents_agree() -> None:
-    """Oracle: note §1.1: the 1797 form sigma^2 (2L/pi)(1 + 12(L Omega)^2)/(1 + 4(L Omega)^2)^2
-    with the 1797 length equals the 8785C form with the 8785C length (here evaluated numerically)."""
+    """Oracle: the MIL-HDBK-1797 form sigma^2 (2L/pi)(1 + 12(L Omega)^2)/(1 + 4(L Omega)^2)^2 with
+    the 1797 length equals the MIL-F-8785C §3.7.2 form with the 8785C length (evaluated numerically)."""
     omega = np.linspace(0.0, 20.0, 201)
     v, sigma = 80.0, 2.0
     for h in (5.0, 100.0, 1000.0):
@@ -84,9 +88,10 @@ def test_spectra_of_both_documents_agree() -> None:
 
 
 def test_poe_table_at_2000_ft() -> None:
-    """Oracle: note §2: at 2000 ft the interpolated POE table gives light 6.96, moderate 9.73 and
-    severe 18.28 ft/s (the 1e-2, 1e-3, 1e-5 rows), isotropic; unrounded (linear between 1750 and
-    3750 ft, 1/8 of the way): 6.9625, 9.725, 18.275."""
+    """Oracle: MIL-F-8785C Fig. 7 (p. 49, as tabulated in JSBSim FGWinds.cpp): at 2000 ft the table
+    interpolated by hand gives light 6.96, moderate 9.73 and severe 18.28 ft/s (the 1e-2, 1e-3, 1e-5
+    rows), isotropic; unrounded (linear between 1750 and 3750 ft, 1/8 of the way): 6.9625, 9.725,
+    18.275."""
     for intensity, rounded, exact in (("light", 6.96, 6.9625), ("moderate", 9.73, 9.725), ("severe", 18.28, 18.275)):
         w20, poe = TurbulenceSpec(intensity=intensity).parameters()  # type: ignore[arg-type, misc]
         s = intensities_mps(2000.0 * FT, w20, poe)
@@ -94,14 +99,15 @@ def test_poe_table_at_2000_ft() -> None:
 
 
 def test_categories_w20() -> None:
-    """Oracle: note §2 ([MW-old]): W20 = 15 / 30 / 45 kt = 7.72 / 15.43 / 23.15 m/s."""
+    """Oracle: the MathWorks Aerospace Blockset "Dryden Wind Turbulence Model" reference page (after
+    MIL-F-8785C): W20 = 15 / 30 / 45 kt for light / moderate / severe = 7.72 / 15.43 / 23.15 m/s."""
     for intensity, want in (("light", 7.72), ("moderate", 15.43), ("severe", 23.15)):
         w20, _ = TurbulenceSpec(intensity=intensity).parameters()  # type: ignore[arg-type, misc]
         assert abs(w20 - want) <= 0.005
 
 
 def test_transition_band_interpolates_like_jsbsim() -> None:
-    """Oracle: note §2 (JSBSim FGWinds.cpp): between 1000 and 2000 ft, L = 1000 + 0.75 (h - 1000) ft
+    """Oracle: JSBSim FGWinds.cpp: between 1000 and 2000 ft, L = 1000 + 0.75 (h - 1000) ft
     and sigma = 0.1 W20 + (h - 1000)/1000 (POE(h) - 0.1 W20); POE(1500 ft) on the 1e-3 row is
     8.6 + (9.6 - 8.6)(1000/1250) = 9.4 ft/s (linear between 500 and 1750 ft)."""
     w20 = 30.0 * KT
@@ -116,15 +122,15 @@ def test_transition_band_interpolates_like_jsbsim() -> None:
 
 
 def test_low_altitude_clipped_at_10_ft() -> None:
-    """Oracle: note §2/§6.7: the low-altitude laws are clipped at 10 ft (JSBSim), so the ground and
+    """Oracle: JSBSim FGWinds.cpp: the low-altitude laws are clipped at 10 ft, so the ground and
     below give the 10-ft values."""
     assert scale_lengths_m(-5.0, "8785c") == scale_lengths_m(0.0, "8785c") == scale_lengths_m(10.0 * FT, "8785c")
     assert intensities_mps(0.0, 10.0, 1e-2) == intensities_mps(10.0 * FT, 10.0, 1e-2)
 
 
 def test_sigma_p_constant() -> None:
-    """Oracle: note §1.2: the exact rms of Phi_p is 0.9543 sigma_w/(Lw b^2)^(1/3) (sympy there);
-    here also the numerical integral of Phi_p (scipy quad)."""
+    """Oracle: first principles: the exact rms of the MIL-F-8785C Phi_p, 0.9543 sigma_w/(Lw b^2)^(1/3)
+    (its closed-form integral), and the numerical integral of Phi_p (scipy quad)."""
     assert C_SIGMA_P == pytest.approx(0.9543, abs=5e-5)
     sw, lw, b, v = 1.5, 300.0, 11.0, 90.0
     var = quad(lambda w: float(analytic_psd_p(w, sigma_w_mps=sw, lw_m=lw, span_m=b, tas_mps=v)), 0.0, np.inf)[0]
@@ -132,7 +138,7 @@ def test_sigma_p_constant() -> None:
 
 
 def test_analytic_spectra_integrate_to_sigma_squared() -> None:
-    """Oracle: note §1.1: every one-sided Phi integrates to sigma^2 (scipy quad)."""
+    """Oracle: MIL-F-8785C §3.7.2: every one-sided Phi integrates to sigma^2 (scipy quad)."""
     s, length, v = 1.7, 150.0, 70.0
     for fn in (analytic_psd_u, analytic_psd_vw):
         var = quad(lambda w: float(fn(w, sigma_mps=s, length_m=length, tas_mps=v)), 0.0, np.inf, limit=200)[0]
@@ -187,9 +193,10 @@ def test_two_state_coefficients_match_van_loan(dt: float, tau: float) -> None:
 
 @pytest.mark.parametrize("dt", [1 / 50, 1 / 120, 1 / 400])
 def test_stationary_variance_by_lyapunov(dt: float) -> None:
-    """Oracle: note §3.1: the discrete model's stationary variance (discrete Lyapunov equation,
-    scipy) equals sigma^2 within 0.5 % (exact discretisation: to rounding) for the note's case
-    V = 100 m/s, L = 533 m, and for a short L = 3 m; u: a^2 P + b^2 = P."""
+    """Oracle: first principles: the discrete model's stationary variance (discrete Lyapunov
+    equation, scipy) equals sigma^2 within 0.5 % (exact discretisation: to rounding) at
+    V = 100 m/s for L = 533 m (1750 ft, 8785C's high-altitude length) and a short L = 3 m;
+    u: a^2 P + b^2 = P."""
     for length in (533.0, 3.048):
         tau = length / 100.0
         phi, chol = _two_state_matrices(dt, tau)
@@ -211,9 +218,9 @@ def _alias(fn, omega: np.ndarray, omega_s: float, k: int = 2000) -> np.ndarray: 
 def test_discrete_psd_equals_aliased_dryden(dt: float, length: float) -> None:
     """Oracle: sampling (Poisson summation): the samples of a continuous stationary process have
     the one-sided PSD sum_k Phi(|omega + k omega_s|); an exact discretisation reproduces the
-    samples, so its PSD (T/pi)|c (zI - Phi)^-1 L|^2 (note §3.1) equals the aliased 8785C Phi_w up to
-    Nyquist (1e-3; the alias sum is cut at +/-2000, error < 3e-4).  Below fs/20, for L = 533 m, it
-    is within the note's 2 % of the un-aliased Phi itself.  Checked at dt = 1/50, 1/120, 1/400."""
+    samples, so its PSD (T/pi)|c (zI - Phi)^-1 L|^2 (unit-variance noise of step T) equals the aliased
+    8785C Phi_w up to Nyquist (1e-3; the alias sum is cut at +/-2000, error < 3e-4).  Below fs/20,
+    for L = 533 m, it is within 2 % of the un-aliased Phi itself.  Checked at dt = 1/50, 1/120, 1/400."""
     v, sigma = 100.0, 1.5
     ws = 2.0 * math.pi / dt
     omega = np.linspace(0.002, 0.5, 120) * ws
@@ -233,8 +240,9 @@ def test_discrete_psd_equals_aliased_dryden(dt: float, length: float) -> None:
 
 
 def test_w_autocorrelation_zero_and_minimum() -> None:
-    """Oracle: note §3.4: the 8785C w autocorrelation (1 - s/2) e^-s, s = V tau/L, crosses zero at
-    tau = 2L/V and has its minimum -0.0249 at 3L/V; the discrete model's c Phi^k P c / (c P c)."""
+    """Oracle: first principles: the autocorrelation of the 8785C Phi_w (its inverse Fourier transform),
+    (1 - s/2) e^-s with s = V tau/L, crosses zero at tau = 2L/V and has its minimum -e^-3/2 = -0.0249
+    at 3L/V; the discrete model's is c Phi^k P c / (c P c)."""
     dt, tau = 0.01, 0.5  # 2 tau = 100 steps, 3 tau = 150 steps
     phi, chol = _two_state_matrices(dt, tau)
     p = solve_discrete_lyapunov(phi, chol @ chol.T)
@@ -263,13 +271,13 @@ def runs() -> np.ndarray:
 
 
 def _gate(t_rho: float, t_run: float, k: float = 4.0) -> float:
-    """k times the note's rel.std of the variance estimate, sqrt(2 T_rho / T_run)."""
+    """k times the rel.std of the variance estimate, sqrt(2 T_rho / T_run) (module docstring)."""
     return k * math.sqrt(2.0 * t_rho / t_run)
 
 
 def test_sigma_of_each_channel(runs: np.ndarray) -> None:
-    """Oracle: the 8785C intensities (note §2) and the integrals of the analytic spectra (Phi_p,
-    Phi_q, Phi_r by scipy quad).  Gates: 4 x sqrt(2 T_rho/T_run) over the pooled 900 s (note §3.2):
+    """Oracle: the 8785C intensities (Fig. 11) and the integrals of the analytic spectra (Phi_p,
+    Phi_q, Phi_r by scipy quad).  Gates: 4 x sqrt(2 T_rho/T_run) over the pooled 900 s:
     u T_rho = Lu/V -> 9.1 %; v 0.625 Lv/V -> 7.2 %; w 0.625 Lw/V -> 2.6 %; p, q, r (first-order
     corner 4b/(pi V) = 0.127 s, T_rho <= that) -> 6.7 %, plus 2 % for the q, r derivative
     discretisation (O((omega T)^2) at their corners)."""
@@ -298,9 +306,10 @@ def _welch_gate(n_bins: int, n_segments: int, k: float = 4.0) -> float:
 
 
 def test_psd_matches_dryden(runs: np.ndarray) -> None:
-    """Oracle: note §3.3: Welch (Hann, 1024-sample segments, 50 % overlap, no detrend) against the
-    analytic one-sided 8785C spectra, aliased at fs (exact discretisation, note §3.3 "exact vs
-    aliased analytic"), in bands 0.3-1, 1-3 and 3-5 Hz (from 3 bins up to fs/20).  q and r are
+    """Oracle: Welch's method (Hann, 1024-sample segments, 50 % overlap, no detrend) against the
+    analytic one-sided 8785C spectra, aliased at fs (an exact discretisation reproduces the samples
+    of the continuous process, whose PSD is the aliased one), in bands 0.3-1, 1-3 and 3-5 Hz (from 3
+    bins up to fs/20).  q and r are
     compared with (omega/V)^2/(1 + (c b omega/(pi V))^2) x the aliased Phi_w (Phi_v): they are made
     from the sampled w (v).  Gates: 4 x the Welch band-mean std (:func:`_welch_gate`), + 1 % for
     window leakage, + 2 % for q and r (derivative discretisation)."""
@@ -337,8 +346,9 @@ def test_rate_signs_follow_etkin(runs: np.ndarray) -> None:
 
 
 def test_sigma_independent_of_dt() -> None:
-    """Oracle: note §1.4/§3.4: sigma must not depend on the step (pitfalls 1-3 scale it by sqrt(T)
-    or 1/sqrt(pi)).  5 seeds x 30 s at each dt = 1/50, 1/120, 1/400; gates 4 x sqrt(2 T_rho/150 s):
+    """Oracle: first principles: sigma must not depend on the step (a continuous filter fed unit
+    noise every step, or noise scaled by sqrt(1/T) without the pi, scales it by sqrt(T) or
+    1/sqrt(pi)).  5 seeds x 30 s at each dt = 1/50, 1/120, 1/400; gates 4 x sqrt(2 T_rho/150 s):
     w 6.4 %, v 17.5 %, u 22 % on the variance."""
     su, sv, sw = intensities_mps(0.0, 30.0 * KT, 1e-3)
     lu, lv, lw = filter_lengths_m(0.0)
@@ -361,7 +371,7 @@ def _series(d: Dryden, n: int, *, alt: float = 100.0, v: float = 60.0) -> np.nda
 
 
 def test_same_seed_is_bit_identical() -> None:
-    """Oracle: reproducibility as JSBSim's TestTurbulenceRandomSeed checks (note §3.4): the same seed
+    """Oracle: reproducibility as JSBSim's tests/TestTurbulenceRandomSeed.py checks: the same seed
     gives the same output bit for bit (across a 4096-step noise block boundary); another seed does not."""
     a = _series(Dryden(TurbulenceSpec(intensity="severe", seed=7), 9.0), 5000)
     b = _series(Dryden(TurbulenceSpec(intensity="severe", seed=7), 9.0), 5000)
@@ -370,7 +380,8 @@ def test_same_seed_is_bit_identical() -> None:
 
 
 def test_document_choice_does_not_change_the_turbulence() -> None:
-    """Oracle: note §1.1: both documents describe the same spectrum, so the same seed gives the same
+    """Oracle: MIL-F-8785C and MIL-HDBK-1797 describe the same spectrum (see
+    test_spectra_of_both_documents_agree), so the same seed gives the same
     turbulence whichever document is chosen (only the reported lengths differ)."""
     a = _series(Dryden(TurbulenceSpec(spec="8785c", intensity="light", seed=3), 9.0), 500)
     b = _series(Dryden(TurbulenceSpec(spec="1797", intensity="light", seed=3), 9.0), 500)
@@ -394,7 +405,7 @@ def test_state_restores_exactly() -> None:
 
 
 def test_none_and_standstill_give_exactly_zero() -> None:
-    """Oracle: JSBSim's TestTurbulenceGustStop (note §3.4): turbulence off gives exactly zero; the
+    """Oracle: as JSBSim's tests/TestTurbulenceGustStop.py checks: turbulence off gives exactly zero; the
     frozen-field model has no meaning at V <= 1 m/s, which also gives zero; W20 = 0 gives zero
     velocities at low altitude (sigma = 0.1 W20)."""
     assert not np.any(_series(Dryden(TurbulenceSpec(), 10.0), 200))
@@ -426,12 +437,14 @@ def test_intensity_change_scales_output() -> None:
     ],
 )
 def test_bad_specs(kwargs: dict, words: str) -> None:
-    """Oracle: design.md: a bad value is an error naming what is wrong."""
+    """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
+    naming what is wrong."""
     with pytest.raises(WeatherError, match=words):
         TurbulenceSpec(**kwargs)
 
 
 def test_bad_span() -> None:
-    """Oracle: design.md: validate at the boundary (the p, q, r filters need b > 0)."""
+    """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
+    naming it (the p, q, r filters need b > 0)."""
     with pytest.raises(WeatherError, match="wingspan"):
         Dryden(TurbulenceSpec(intensity="light"), 0.0)

@@ -26,6 +26,7 @@ from sim_core.environment.weather import (
 from sim_core.environment.wind import WindLayer, WindProfile, mean_wind_ned
 from sim_core.errors import WeatherError
 from sim_core.scenario import Scenario
+from sim_core.units import P_SL
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
@@ -66,7 +67,7 @@ def test_round_trip_is_exact() -> None:
         ),
         turbulence=TurbulenceSpec(spec="1797", w20_mps=1.0 / 3.0, poe=1e-6, seed=2**62 + 1),
         isa_dev_k=-12.345678901234567,
-        qnh_pa=101325.0 / 3.0 * 3.0,
+        qnh_pa=P_SL / 3.0 * 3.0,
         visibility_m=1.0 / 7.0,
         precipitation="moderate",
         precipitation_type="snow",
@@ -91,7 +92,8 @@ def test_presets_file_round_trip(tmp_path: Path) -> None:
 
 
 def test_bad_presets_file_is_left_alone(tmp_path: Path) -> None:
-    """Oracle: design.md: bad input gets a clear error and changes nothing."""
+    """Oracle: the documented contract (docs/weather.md): bad input is refused with a message naming
+    the key, and nothing changes."""
     path = tmp_path / "bad.toml"
     path.write_text("[x]\nvisibility_m = -5\n")
     with pytest.raises(WeatherError, match=r"x\.visibility_m"):
@@ -146,8 +148,8 @@ def test_bundled_presets() -> None:
     ],
 )
 def test_errors_name_the_key_path(patch: dict, where: str) -> None:
-    """Oracle: design.md: the reader is strict; an unknown key, a missing key or a bad value is an
-    error naming the key path."""
+    """Oracle: the documented contract (docs/weather.md): the reader is strict; an unknown key, a
+    missing key or a bad value is an error naming the key path."""
     data = {k: v for k, v in EXAMPLE.items() if k not in patch} | patch
     with pytest.raises(WeatherError, match=where):
         weather_from_mapping(data, "example")

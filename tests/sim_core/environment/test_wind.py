@@ -17,7 +17,7 @@ DEG = math.pi / 180.0
 @pytest.mark.parametrize("wfrom, direction", [(270.0, (0.0, 1.0)), (0.0, (-1.0, 0.0)), (90.0, (0.0, -1.0)), (45.0, (-0.70711, -0.70711))])
 def test_from_direction_is_meteorological(wfrom: float, direction: tuple[float, float]) -> None:
     """Oracle: the meteorological convention (WMO): a wind from the west (270 deg) blows towards the
-    east; the vector points where the air goes (design.md)."""
+    east; the vector points where the air goes (docs/signals.md)."""
     n, e, d = WindLayer(1000.0, wfrom * DEG, 10.0).ned()
     assert (n / 10.0, e / 10.0) == pytest.approx(direction, abs=1e-5) and d == 0.0
 
@@ -44,8 +44,8 @@ def test_holds_outside_the_layers() -> None:
 
 
 def test_log_profile_below_20_ft() -> None:
-    """Oracle: MIL-F-8785C §3.7.3 (note §5): u(h) = W20 ln(h/z0)/ln(20/z0), z0 = 0.15 ft; at 10 ft
-    that is 0.8583 W20, and the MIL-DTL-9490E form 0.46 log10(h) + 0.4 (independent, note §5) gives
+    """Oracle: MIL-F-8785C §3.7.3: u(h) = W20 ln(h/z0)/ln(20/z0), z0 = 0.15 ft; at 10 ft that is
+    0.8583 W20, and the independent MIL-DTL-9490E 3.1.3.7.3.2 form 0.46 log10(h) + 0.4 gives
     0.86 (within 0.5 %).  W20 itself at 20 ft, zero at and below z0, over raised terrain too."""
     w20 = 10.0
     prof = WindProfile(surface=WindLayer(0.0, 270.0 * DEG, w20))
@@ -108,12 +108,14 @@ def test_uniform() -> None:
     ],
 )
 def test_bad_layers(layers: list[tuple[float, float, float]], message: str) -> None:
-    """Oracle: design.md: a bad value is an error naming the item (the layer index) and what is wrong."""
+    """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
+    naming the item (the layer index) and what is wrong."""
     with pytest.raises(WeatherError, match=message.replace("(", r"\(")):
         WindProfile(layers=tuple(WindLayer(*x) for x in layers))
 
 
 def test_bad_surface() -> None:
-    """Oracle: design.md: validated like a layer, named as the surface wind."""
+    """Oracle: the documented contract (docs/weather.md): validated like a layer, named as the
+    surface wind."""
     with pytest.raises(WeatherError, match="surface wind: speed"):
         WindProfile(surface=WindLayer(0.0, 0.0, -2.0))

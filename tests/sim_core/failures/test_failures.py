@@ -11,11 +11,11 @@ from sim_core.aircraft.mass import M_CG, M_J
 from sim_core.aircraft.model import S_AILERON, S_ELEVATOR
 from sim_core.dynamics.eom import derivatives
 from sim_core.dynamics.state import P, Q, R
-from sim_core.environment.atmosphere import A_SL, P_SL
 from sim_core.errors import FailureError, ScenarioError
 from sim_core.failures.catalogue import failure_from_mapping
 from sim_core.scenario import InitialCondition, Scenario
 from sim_core.simulation import Simulation
+from sim_core.units import A_SL, P_SL
 
 
 def _moments(sim: Simulation) -> np.ndarray:
