@@ -51,6 +51,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from sim_core.environment.earth import north_east_from_lat_lon
+from sim_core.units import RHO_SL
 from xplane import facts
 from xplane.catalogue import Catalogue, load_catalogue
 from xplane.codec import Decoder, decode, encode
@@ -65,7 +66,7 @@ PROBE_VERSION_INDEX = 900_001
 PROBE_CLOCK_INDEX = 900_002
 TEMP_INDEX_BASE = 1_000_000  # read-backs of writes
 CONFIRM_HZ = 20
-RHO_SL_KGPM3 = 1.225  # ISO 2533:1975 sea-level density
+RHO_SL_KGPM3 = RHO_SL  # standard sea-level density (U.S. Standard Atmosphere 1976, sim_core.units)
 RATE_WINDOW_S = 1.0
 AUX_READ = ("local_vx_mps", "local_vy_mps", "local_vz_mps", "engine_count")
 DERIVED = {

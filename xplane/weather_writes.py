@@ -18,11 +18,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from sim_core.environment.wind import SURFACE_REF_AGL_M
+from sim_core.units import P_SL, T_SL
 from xplane.catalogue_schema import Reader, check_path, parse_unit
 from xplane.errors import XPlaneError
 from xplane.xpunits import Conversion
 
-ISA_SEA_LEVEL_K = 288.15  # ISO 2533:1975 sea-level temperature
+ISA_SEA_LEVEL_K = T_SL  # standard sea-level temperature (U.S. Standard Atmosphere 1976, sim_core.units)
 COVERS = ("few", "scattered", "broken", "overcast")
 TURBULENCE = ("none", "light", "moderate", "severe")
 PRECIPITATION = ("none", "light", "moderate", "heavy")
@@ -239,7 +240,7 @@ def weather_writes(wm: WeatherMapping, m: Mapping[str, Any], *, version: int, gr
         out.append((wm.thunderstorm.dataref, wm.thunderstorm.conversion.from_si(wm.thunderstorm_levels[storm])))
     elif storm:
         raise XPlaneError(f"{xp} cannot {wm.thunderstorm_unsupported}")
-    out.append((wm.sealevel_pressure.dataref, wm.sealevel_pressure.conversion.from_si(_num("", m, "qnh_pa", 101325.0))))
+    out.append((wm.sealevel_pressure.dataref, wm.sealevel_pressure.conversion.from_si(_num("", m, "qnh_pa", P_SL))))
     t_sl = ISA_SEA_LEVEL_K + _num("", m, "isa_dev_k", 0.0)
     out.append((wm.sealevel_temperature.dataref, wm.sealevel_temperature.conversion.from_si(t_sl)))
     # --- clouds

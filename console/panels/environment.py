@@ -25,6 +25,7 @@ from console.panels import weather_form as wf
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from console.store import Store
 from ftelab.client import ClientError, CommandError
+from sim_core.units import P_SL, PA_PER_HPA
 
 PREVIEW_DELAY_S = 0.3
 Send = Callable[..., Awaitable[dict[str, Any]]]
@@ -125,7 +126,7 @@ class EnvironmentPanel(Vertical):
                     yield self._row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
                     yield Label("Atmosphere", classes="section")
                     yield self._row("ISA deviation (K = °C)", Input("0", compact=True, id="isa"))
-                    yield self._row("QNH (hPa)", Input("1013.25", compact=True, id="qnh"))
+                    yield self._row("QNH (hPa)", Input(f"{P_SL / PA_PER_HPA:g}", compact=True, id="qnh"))
                     yield self._row(
                         "visibility",
                         Input("40", compact=True, id="vis"),

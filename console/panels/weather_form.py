@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from console.units import parse_number
-from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, PA_PER_HPA, RAD_PER_DEG
+from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, P_SL, PA_PER_HPA, RAD_PER_DEG
 
 VIS_UNITS: dict[str, float] = {"m": 1.0, "km": 1000.0, "sm": 5280.0 * M_PER_FT, "nmi": M_PER_NMI}
 """Visibility unit -> m per unit (a statute mile is 5280 ft exactly, NIST SP 811 B.8)."""
@@ -50,7 +50,7 @@ class FormValues:
     w20: str = ""
     poe: str = ""
     isa: str = "0"
-    qnh: str = "1013.25"
+    qnh: str = f"{P_SL / PA_PER_HPA:g}"
     visibility: str = "40"
     vis_unit: str = "km"
     precipitation: str = "none"
@@ -114,7 +114,7 @@ def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     else:
         fv.intensity = str(t.get("intensity", "none"))
     fv.isa = fmt(_f(w, "isa_dev_k", 0.0), 2)
-    fv.qnh = fmt(_f(w, "qnh_pa", 101325.0) / PA_PER_HPA, 2)
+    fv.qnh = fmt(_f(w, "qnh_pa", P_SL) / PA_PER_HPA, 2)
     fv.visibility = fmt(_f(w, "visibility_m", 40000.0) / VIS_UNITS[fv.vis_unit], 3)
     fv.precipitation = str(w.get("precipitation", "none"))
     fv.precipitation_type = str(w.get("precipitation_type", "rain"))
@@ -278,6 +278,6 @@ def summary(w: dict[str, Any] | None) -> str:
     elif "w20_mps" in t:
         parts.append(f"turbulence W20 {fmt(_f(t, 'w20_mps', 0.0) * KT_PER_MPS, 0)} kt")
     parts.append(f"ISA{_f(w, 'isa_dev_k', 0.0):+g}")
-    parts.append(f"QNH {fmt(_f(w, 'qnh_pa', 101325.0) / PA_PER_HPA, 1)}")
+    parts.append(f"QNH {fmt(_f(w, 'qnh_pa', P_SL) / PA_PER_HPA, 1)}")
     parts.append(f"vis {fmt(_f(w, 'visibility_m', 40000.0) / 1000.0, 1)} km")
     return ", ".join(parts)

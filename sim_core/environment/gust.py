@@ -19,13 +19,13 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from sim_core.environment.validate import finite_fields
+from sim_core.environment.validate import finite_fields, one_of, within
 from sim_core.errors import WeatherError
 
 GustAxis = Literal["u", "v", "w"]
 GustShape = Literal["full", "hold"]
-AXES: tuple[str, ...] = ("u", "v", "w")
-SHAPES: tuple[str, ...] = ("full", "hold")
+AXES: tuple[GustAxis, ...] = ("u", "v", "w")
+SHAPES: tuple[GustShape, ...] = ("full", "hold")
 MAX_AMPLITUDE_MPS = 50.0
 LENGTH_RANGE_M = (1.0, 2000.0)
 
@@ -43,12 +43,9 @@ class CosineGust:
         finite_fields(self, ("amplitude_mps", "length_m"), "gust")
         if abs(self.amplitude_mps) > MAX_AMPLITUDE_MPS:
             raise WeatherError(f"gust: amplitude {self.amplitude_mps:g} m/s is beyond +/-{MAX_AMPLITUDE_MPS:g} m/s")
-        if not LENGTH_RANGE_M[0] <= self.length_m <= LENGTH_RANGE_M[1]:
-            raise WeatherError(f"gust: length {self.length_m:g} m is outside {LENGTH_RANGE_M[0]:g}..{LENGTH_RANGE_M[1]:g} m")
-        if self.axis not in AXES:
-            raise WeatherError(f"gust: axis {self.axis!r} is not one of {', '.join(map(repr, AXES))}")
-        if self.shape not in SHAPES:
-            raise WeatherError(f"gust: shape {self.shape!r} is not one of {', '.join(map(repr, SHAPES))}")
+        within("gust", "length", self.length_m, LENGTH_RANGE_M, "m")
+        one_of("gust", "axis", self.axis, AXES)
+        one_of("gust", "shape", self.shape, SHAPES)
 
     def value(self, distance_m: float) -> float:
         """The gust velocity (m/s, along ``axis``) after flying ``distance_m`` into it."""

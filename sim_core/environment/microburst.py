@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from sim_core.environment.validate import finite_fields
+from sim_core.environment.validate import finite_fields, within
 from sim_core.errors import WeatherError
 
 
@@ -60,14 +60,10 @@ class Microburst:
 
     def __post_init__(self) -> None:
         finite_fields(self, ("north_m", "east_m", "radius_m", "u_max_mps", "z_star_m", "eps_m"), "microburst")
-        if not RADIUS_RANGE_M[0] <= self.radius_m <= RADIUS_RANGE_M[1]:
-            raise WeatherError(f"microburst: radius {self.radius_m:g} m is outside {RADIUS_RANGE_M[0]:g}..{RADIUS_RANGE_M[1]:g} m")
-        if not 0.0 <= self.u_max_mps <= MAX_U_MPS:
-            raise WeatherError(f"microburst: peak outflow {self.u_max_mps:g} m/s is outside 0..{MAX_U_MPS:g} m/s")
-        for name in ("z_star_m", "eps_m"):
-            v = getattr(self, name)
-            if not DEPTH_RANGE_M[0] <= v <= DEPTH_RANGE_M[1]:
-                raise WeatherError(f"microburst: {name} {v:g} m is outside {DEPTH_RANGE_M[0]:g}..{DEPTH_RANGE_M[1]:g} m")
+        within("microburst", "radius", self.radius_m, RADIUS_RANGE_M, "m")
+        within("microburst", "peak outflow", self.u_max_mps, (0.0, MAX_U_MPS), "m/s")
+        within("microburst", "z_star_m", self.z_star_m, DEPTH_RANGE_M, "m")
+        within("microburst", "eps_m", self.eps_m, DEPTH_RANGE_M, "m")
         if not self.eps_m < self.z_star_m:
             raise WeatherError(f"microburst: eps ({self.eps_m:g} m) must be below z* ({self.z_star_m:g} m)")
         hm = self.h_peak_m

@@ -40,7 +40,7 @@ from typing import Literal
 
 import numpy as np
 
-from sim_core.environment.validate import in_range, is_number
+from sim_core.environment.validate import in_range, is_number, one_of
 from sim_core.errors import WeatherError
 from sim_core.units import M_PER_FT, MPS_PER_KT
 
@@ -110,10 +110,8 @@ class TurbulenceSpec:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if self.spec not in DOCUMENTS:
-            raise WeatherError(f"turbulence: spec {self.spec!r} is not one of {', '.join(map(repr, DOCUMENTS))}")
-        if self.intensity not in INTENSITIES:
-            raise WeatherError(f"turbulence: intensity {self.intensity!r} is not one of {', '.join(map(repr, INTENSITIES))}")
+        one_of("turbulence", "spec", self.spec, DOCUMENTS)
+        one_of("turbulence", "intensity", self.intensity, INTENSITIES)
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or not 0 <= self.seed < 2**63:
             raise WeatherError(f"turbulence: seed must be an integer in 0..2^63-1, got {self.seed!r}")
         explicit = (self.w20_mps is not None, self.poe is not None)
@@ -191,8 +189,8 @@ def scale_lengths_m(h_agl_m: float, spec: Document = "8785c") -> tuple[float, fl
     lu, lv, lw = _lengths_8785c_ft(max(h_agl_m / M_PER_FT, H_MIN_FT))
     if spec == "1797":
         lv, lw = lv / 2.0, lw / 2.0
-    elif spec != "8785c":
-        raise WeatherError(f"turbulence: spec {spec!r} is not one of {', '.join(map(repr, DOCUMENTS))}")
+    else:
+        one_of("turbulence", "spec", spec, DOCUMENTS)
     return lu * M_PER_FT, lv * M_PER_FT, lw * M_PER_FT
 
 

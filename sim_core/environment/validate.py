@@ -30,6 +30,19 @@ def in_range(label: str, name: str, v: object, bounds: tuple[float, float], unit
         raise WeatherError(f"{label}: {name} must be within {lo:g}..{hi:g} {unit}, got {v!r}")
 
 
+def within(label: str, what: str, v: float, bounds: tuple[float, float], unit: str) -> None:
+    """The number ``v`` (already known finite) is within ``bounds`` (inclusive)."""
+    lo, hi = bounds
+    if not lo <= v <= hi:
+        raise WeatherError(f"{label}: {what} {v:g} {unit} is outside {lo:g}..{hi:g} {unit}")
+
+
+def one_of(label: str, name: str, v: object, choices: Sequence[object]) -> None:
+    """``v`` is one of ``choices``."""
+    if v not in choices:
+        raise WeatherError(f"{label}: {name} {v!r} is not one of {', '.join(map(repr, choices))}")
+
+
 def tuple_field(obj: object, name: str, *, most: int, label: str, what: str) -> tuple[object, ...]:
     """The sequence field ``name`` of the frozen dataclass ``obj``, stored back as a tuple, and at
     most ``most`` long."""

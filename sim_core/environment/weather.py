@@ -29,7 +29,7 @@ import numpy as np
 from sim_core.environment.gust import CosineGust
 from sim_core.environment.microburst import Microburst
 from sim_core.environment.turbulence import DOCUMENTS, INTENSITIES, MAX_W20_MPS, POE_VALUES, Dryden, TurbulenceSpec
-from sim_core.environment.validate import in_range, tuple_field
+from sim_core.environment.validate import in_range, one_of, tuple_field
 from sim_core.environment.vector import ISA_DEV_RANGE_K as ISA_DEV_RANGE_K  # re-exported (xplane.fake reads it here)
 from sim_core.environment.wind import (
     ALT_RANGE_M,
@@ -77,8 +77,7 @@ class CloudLayer:
             in_range("cloud layer", name, getattr(self, name), CLOUD_RANGE_M, "m")
         if not self.tops_m > self.base_m:
             raise WeatherError(f"cloud layer: tops {self.tops_m:g} m are not above the base {self.base_m:g} m")
-        if self.cover not in CLOUD_COVERS:
-            raise WeatherError(f"cloud layer: cover {self.cover!r} is not one of {', '.join(map(repr, CLOUD_COVERS))}")
+        one_of("cloud layer", "cover", self.cover, CLOUD_COVERS)
 
 
 @dataclass(frozen=True)
@@ -102,12 +101,8 @@ class WeatherSpec:
         in_range("weather", "isa_dev_k", self.isa_dev_k, ISA_DEV_RANGE_K, "K")
         in_range("weather", "qnh_pa", self.qnh_pa, QNH_RANGE_PA, "Pa")
         in_range("weather", "visibility_m", self.visibility_m, VISIBILITY_RANGE_M, "m")
-        if self.precipitation not in PRECIPITATIONS:
-            raise WeatherError(f"weather: precipitation {self.precipitation!r} is not one of {', '.join(map(repr, PRECIPITATIONS))}")
-        if self.precipitation_type not in PRECIPITATION_TYPES:
-            raise WeatherError(
-                f"weather: precipitation_type {self.precipitation_type!r} is not one of {', '.join(map(repr, PRECIPITATION_TYPES))}"
-            )
+        one_of("weather", "precipitation", self.precipitation, PRECIPITATIONS)
+        one_of("weather", "precipitation_type", self.precipitation_type, PRECIPITATION_TYPES)
         if isinstance(self.thunderstorm, bool) or not isinstance(self.thunderstorm, int) or not 0 <= self.thunderstorm <= 3:
             raise WeatherError(f"weather: thunderstorm must be an integer 0..3 (none, light, moderate, severe), got {self.thunderstorm!r}")
         for i, c in enumerate(tuple_field(self, "clouds", most=MAX_CLOUD_LAYERS, label="weather", what="cloud layers")):

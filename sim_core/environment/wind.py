@@ -27,7 +27,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from sim_core.environment.validate import finite_fields, tuple_field
+from sim_core.environment.validate import finite_fields, tuple_field, within
 from sim_core.errors import WeatherError
 from sim_core.units import M_PER_FT
 
@@ -61,8 +61,7 @@ class WindLayer:
 
 def _check_layer(layer: WindLayer, label: str) -> None:
     finite_fields(layer, ("alt_m", "from_rad", "speed_mps"), label)
-    if not 0.0 <= layer.speed_mps <= MAX_WIND_MPS:
-        raise WeatherError(f"{label}: speed {layer.speed_mps:g} m/s is outside 0..{MAX_WIND_MPS:g} m/s")
+    within(label, "speed", layer.speed_mps, (0.0, MAX_WIND_MPS), "m/s")
     if not 0.0 <= layer.from_rad <= TWO_PI * (1.0 + 1e-12):
         raise WeatherError(f"{label}: direction {math.degrees(layer.from_rad):g} deg is outside 0..360 deg")
 
@@ -84,8 +83,7 @@ class WindProfile:
             if not isinstance(layer, WindLayer):
                 raise WeatherError(f"wind layer {i}: expected a WindLayer, got {type(layer).__name__}")
             _check_layer(layer, f"wind layer {i}")
-            if not ALT_RANGE_M[0] <= layer.alt_m <= ALT_RANGE_M[1]:
-                raise WeatherError(f"wind layer {i}: altitude {layer.alt_m:g} m is outside {ALT_RANGE_M[0]:g}..{ALT_RANGE_M[1]:g} m")
+            within(f"wind layer {i}", "altitude", layer.alt_m, ALT_RANGE_M, "m")
             if i > 0 and not layer.alt_m > self.layers[i - 1].alt_m:
                 raise WeatherError(
                     f"wind layer {i}: altitude {layer.alt_m:g} m is not above layer {i - 1}'s {self.layers[i - 1].alt_m:g} m"
