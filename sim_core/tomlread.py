@@ -8,16 +8,24 @@ and every accessor narrows with ``isinstance`` (or fails naming the key)."""
 from __future__ import annotations
 
 import builtins
+import datetime
 import enum
 import math
 import tomllib
 from pathlib import Path
-from typing import Callable, Final, Iterator, Literal, NoReturn, Sequence, TypeVar, overload
+from typing import Callable, Final, Iterator, Literal, NoReturn, Sequence, TypeAlias, TypeVar, overload
 
 import numpy as np
 
 from sim_core import units as un
 from sim_core.errors import SimError
+
+TomlValue: TypeAlias = (
+    "str | int | float | bool | datetime.datetime | datetime.date | datetime.time | list[TomlValue] | dict[str, TomlValue]"
+)
+"""A value TOML holds (what ``tomllib`` gives): the mapping forms (weather, failures) are made of them."""
+TomlTable: TypeAlias = "dict[str, TomlValue]"
+"""A TOML table."""
 
 Kind = Literal[
     "length",
@@ -92,7 +100,7 @@ def spellings(kinds: dict[str, Kind]) -> list[str]:
     return [spelling(base, u) for base, kind in kinds.items() for u in UNITS[kind]]
 
 
-def load_toml(path: Path, error: type[SimError]) -> dict[str, object]:
+def load_toml(path: Path, error: type[SimError]) -> TomlTable:
     """Parse a TOML file; a missing or malformed file is an ``error`` naming it."""
     try:
         with open(path, "rb") as f:

@@ -22,7 +22,7 @@ import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal, Sequence, TypedDict
+from typing import Literal, Sequence, TypedDict
 
 import numpy as np
 
@@ -42,7 +42,8 @@ from sim_core.environment.wind import (
     mean_wind_ned,
 )
 from sim_core.errors import WeatherError
-from sim_core.tomlread import UNITS, Kind, Reader, load_toml, spelling
+from sim_core.tomlread import UNITS, Kind, Reader, TomlTable, TomlValue, load_toml, spelling
+from sim_core.tomlwrite import dump_toml
 from sim_core.units import P_SL
 
 Precipitation = Literal["none", "light", "moderate", "heavy"]
@@ -208,9 +209,15 @@ def _clouds(r: Reader) -> tuple[CloudLayer, ...]:
     return tuple(clouds)
 
 
-def weather_to_mapping(spec: WeatherSpec) -> dict[str, Any]:
+def weather_to_mapping(spec: WeatherSpec) -> TomlTable:
     """The mapping form of ``spec`` with SI keys; ``weather_from_mapping`` of it gives ``spec`` back."""
-    out: dict[str, Any] = {
+    w, t = spec.wind, spec.turbulence
+    turb: TomlTable = {"spec": t.spec, "intensity": t.intensity, "seed": int(t.seed)}
+    if t.w20_mps is not None:
+        turb["w20_mps"] = float(t.w20_mps)
+    if t.poe is not None:
+        turb["poe"] = float(t.poe)
+    out: TomlTable = {
         "isa_dev_k": float(spec.isa_dev_k),
         "qnh_pa": float(spec.qnh_pa),
         "visibility_m": float(spec.visibility_m),
@@ -218,18 +225,16 @@ def weather_to_mapping(spec: WeatherSpec) -> dict[str, Any]:
         "precipitation_type": spec.precipitation_type,
         "thunderstorm": int(spec.thunderstorm),
     }
-    if spec.wind.surface is not None:
-        out["surface"] = {"from_rad": float(spec.wind.surface.from_rad), "speed_mps": float(spec.wind.surface.speed_mps)}
-    out["layers"] = [{"alt_m": float(x.alt_m), "from_rad": float(x.from_rad), "speed_mps": float(x.speed_mps)} for x in spec.wind.layers]
-    t = spec.turbulence
-    turb: dict[str, Any] = {"spec": t.spec, "intensity": t.intensity, "seed": int(t.seed)}
-    if t.w20_mps is not None:
-        turb["w20_mps"] = float(t.w20_mps)
-    if t.poe is not None:
-        turb["poe"] = float(t.poe)
+    if w.surface is not None:
+        out["surface"] = {"from_rad": float(w.surface.from_rad), "speed_mps": float(w.surface.speed_mps)}
+    out["layers"] = [_layer_mapping(x) for x in w.layers]
     out["turbulence"] = turb
     out["clouds"] = [{"base_m": float(c.base_m), "tops_m": float(c.tops_m), "cover": c.cover} for c in spec.clouds]
     return out
+
+
+def _layer_mapping(x: WindLayer) -> TomlValue:
+    return {"alt_m": float(x.alt_m), "from_rad": float(x.from_rad), "speed_mps": float(x.speed_mps)}
 
 
 class CatalogueEntry(TypedDict):
@@ -317,7 +322,7 @@ def load_presets(path: str | Path) -> dict[str, WeatherSpec]:
     return _presets_from(load_toml(path, WeatherError), str(path))
 
 
-def _presets_from(data: dict[str, Any], source: str) -> dict[str, WeatherSpec]:
+def _presets_from(data: TomlTable, source: str) -> dict[str, WeatherSpec]:
     top = Reader(data, "", source, WeatherError)
     out: dict[str, WeatherSpec] = {}
     for name, r in top.subtables():
@@ -340,74 +345,16 @@ def save_preset(path: str | Path, name: str, spec: WeatherSpec) -> None:
     path = Path(path)
     if not isinstance(name, str) or not _NAME.match(name):
         raise WeatherError(f"preset name {name!r} must be letters, digits, '_' or '-'")
-    data = load_toml(path, WeatherError) if path.exists() else {}
+    data: TomlTable = load_toml(path, WeatherError) if path.exists() else {}
     _presets_from(data, str(path))
     data[name] = weather_to_mapping(spec)
-    text = "# ftelab weather presets (one table per preset; see sim_core/environment/weather.py)\n" + _dump_toml(data)
+    text = "# ftelab weather presets (one table per preset; see sim_core/environment/weather.py)\n" + dump_toml(data, WeatherError)
     tmp = path.with_name(path.name + ".tmp")
     try:
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, path)
     except OSError as exc:
         raise WeatherError(f"{path}: cannot write: {exc}") from None
-
-
-def _toml_key(k: str) -> str:
-    return k if _NAME.match(k) else _toml_str(k)
-
-
-def _toml_str(s: str) -> str:
-    out = ['"']
-    for ch in s:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ch < " " or ch == "\x7f":
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return "".join(out) + '"'
-
-
-def _toml_value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            raise WeatherError(f"cannot write the non-finite number {v!r}")
-        return repr(v)  # shortest repr: parses back to the same double
-    if isinstance(v, str):
-        return _toml_str(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise WeatherError(f"cannot write a {type(v).__name__} to TOML")
-
-
-def _is_table_array(v: Any) -> bool:
-    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
-
-
-def _emit(lines: list[str], path: list[str], table: dict[str, Any], header: str) -> None:
-    if path:
-        lines.append("")
-        lines.append(header.format(".".join(_toml_key(p) for p in path)))
-    for k, v in table.items():
-        if not isinstance(v, dict) and not _is_table_array(v):
-            lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
-    for k, v in table.items():
-        if isinstance(v, dict):
-            _emit(lines, path + [k], v, "[{}]")
-    for k, v in table.items():
-        if _is_table_array(v):
-            for item in v:
-                _emit(lines, path + [k], item, "[[{}]]")
-
-
-def _dump_toml(data: dict[str, Any]) -> str:
-    lines: list[str] = []
-    _emit(lines, [], data, "")
-    return "\n".join(lines).lstrip("\n") + "\n"
 
 
 # --- the runtime field -------------------------------------------------------------------------

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal, TypedDict
 
 import numpy as np
 
@@ -44,12 +44,38 @@ if TYPE_CHECKING:
     from sim_core.aircraft.profile import Profile
 
 System = Literal["engines", "flight controls", "instruments"]
+Sense = Literal["rising", "falling"]
+SENSES: tuple[Sense, ...] = ("rising", "falling")
 SURFACE_IDS = {"elevator": "elevator", "aileron": "aileron", "rudder": "rudder", "flaps": "flap"}
 """Failure id of a surface -> the surface's name in the model."""
 TRIM_SURFACES = ("elevator", "aileron", "rudder")
 CROSSING_SIGNALS = ("alt_msl_m", "alt_agl_m", "cas_mps", "tas_mps", "alpha_rad", "t_s")
 INSTRUMENT_MODES = {"pitot": ("blocked",), "static": ("blocked",), "attitude": ("frozen", "drift"), "heading": ("frozen", "drift")}
 INSTRUMENT_SIGNALS = ("ias_ind_mps", "alt_ind_m", "vs_ind_mps", "phi_ind_rad", "theta_ind_rad", "psi_ind_rad")
+
+
+class ParamInfo(TypedDict):
+    """A mode parameter as the wire describes it (:meth:`Param.describe`)."""
+
+    name: str
+    unit: str
+    min: float
+    max: float
+    required: bool
+    help: str
+
+
+class FailureInfo(TypedDict):
+    """A failable item as the wire describes it (:meth:`FailureDef.describe`)."""
+
+    id: str
+    system: System
+    label: str
+    modes: dict[str, list[ParamInfo]]
+
+
+FailureMapping = dict[str, str | float]
+"""A failure as a plain map (:func:`failure_to_mapping`): id, mode, parameters and trigger keys."""
 
 
 @dataclass(frozen=True)
@@ -63,7 +89,7 @@ class Param:
     required: bool
     help: str
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> ParamInfo:
         return {"name": self.name, "unit": self.unit, "min": self.lo, "max": self.hi, "required": self.required, "help": self.help}
 
 
@@ -93,7 +119,7 @@ class FailureDef:
     roll_gain: float = 0.0
     """Split surfaces: rolling-moment coefficient per rad of (left - right) deflection."""
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> FailureInfo:
         return {
             "id": self.id,
             "system": self.system,
@@ -194,7 +220,7 @@ class Trigger:
     after_s: float | None = None
     signal: str | None = None
     value: float | None = None
-    sense: Literal["rising", "falling"] = "rising"
+    sense: Sense = "rising"
     mtbf_s: float | None = None
     seed: int | None = None
     """Random start: the seed (None: derived from the failure's number)."""
@@ -250,7 +276,7 @@ TRIGGER_KEYS = ("at_s", "after_s", "signal", "value", "sense", "mtbf_s", "seed",
 
 
 def failure_from_mapping(
-    data: Any, known: dict[str, FailureDef], *, where: str = "", source: str = "failure", error: type[SimError] = FailureError
+    data: object, known: dict[str, FailureDef], *, where: str = "", source: str = "failure", error: type[SimError] = FailureError
 ) -> FailureSpec:
     """Parse and validate a failure given as a plain map (a scenario's ``[[failures]]`` entry or a
     daemon command): ``{"id": "engine.1", "mode": "flameout", "signal": "alt_msl_m", "value":
@@ -273,31 +299,33 @@ def failure_from_mapping(
     starts = [k for k in ("at_s", "after_s", "signal", "mtbf_s") if r.has(k)]
     if len(starts) > 1:
         r.fail(f"give one start of at_s, after_s, signal (with value) or mtbf_s, not {' and '.join(starts)}")
-    trig: dict[str, Any] = {}
-    for k in ("at_s", "after_s", "until_s", "for_s"):
-        if r.has(k):
-            trig[k] = r.number(k, lo=1e-3 if k == "for_s" else 0.0, hi=1e7)
-    if r.has("mtbf_s"):
-        trig["mtbf_s"] = r.number("mtbf_s", lo=1.0, hi=1e9)
-        if r.has("seed"):
-            trig["seed"] = r.int("seed", lo=0)
+    at_s, after_s, until_s = (_optional_number(r, k, lo=0.0, hi=1e7) for k in ("at_s", "after_s", "until_s"))
+    for_s = _optional_number(r, "for_s", lo=1e-3, hi=1e7)
+    mtbf_s = _optional_number(r, "mtbf_s", lo=1.0, hi=1e9)
+    seed = r.int("seed", lo=0) if mtbf_s is not None and r.has("seed") else None
+    signal, value, sense = None, None, SENSES[0]
     if r.has("signal"):
-        trig["signal"] = r.str("signal", choices=CROSSING_SIGNALS)
-        trig["value"] = r.number("value")
-        trig["sense"] = r.str("sense", "rising", choices=("rising", "falling"))
+        signal, value, sense = r.str("signal", choices=CROSSING_SIGNALS), r.number("value"), r.choice("sense", SENSES, SENSES[0])
     elif r.has("value") or r.has("sense"):
         r.fail("value and sense go with signal (a crossing trigger)")
-    if "until_s" in trig and "for_s" in trig:
+    if until_s is not None and for_s is not None:
         r.fail("give until_s or for_s, not both")
-    if "until_s" in trig and "at_s" in trig and trig["until_s"] <= trig["at_s"]:
-        r.fail(f"until_s ({trig['until_s']:g} s) must be after at_s ({trig['at_s']:g} s)", "until_s")
+    if until_s is not None and at_s is not None and until_s <= at_s:
+        r.fail(f"until_s ({until_s:g} s) must be after at_s ({at_s:g} s)", "until_s")
     r.done()
-    return FailureSpec(fid, mode, params, Trigger(**trig))
+    trigger = Trigger(
+        at_s=at_s, after_s=after_s, signal=signal, value=value, sense=sense, mtbf_s=mtbf_s, seed=seed, until_s=until_s, for_s=for_s
+    )
+    return FailureSpec(fid, mode, params, trigger)
 
 
-def failure_to_mapping(spec: FailureSpec) -> dict[str, Any]:
+def _optional_number(r: Reader, key: str, *, lo: float, hi: float) -> float | None:
+    return r.number(key, lo=lo, hi=hi) if r.has(key) else None
+
+
+def failure_to_mapping(spec: FailureSpec) -> FailureMapping:
     """The inverse of :func:`failure_from_mapping` (for recordings and the wire)."""
-    out: dict[str, Any] = {"id": spec.id, "mode": spec.mode, **spec.params}
+    out: FailureMapping = {"id": spec.id, "mode": spec.mode, **spec.params}
     t = spec.trigger
     for k in TRIGGER_KEYS:
         v = getattr(t, k)
@@ -306,7 +334,7 @@ def failure_to_mapping(spec: FailureSpec) -> dict[str, Any]:
     return out
 
 
-def catalogue_entries(known: dict[str, FailureDef]) -> list[dict[str, Any]]:
+def catalogue_entries(known: dict[str, FailureDef]) -> list[FailureInfo]:
     """The catalogue for the wire: every failure id with its system, modes and parameters, plus
     the trigger keys."""
     return [d.describe() for d in known.values()]

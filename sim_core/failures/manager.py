@@ -14,13 +14,17 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sim_core.environment.atmosphere import cas_from_impact_pressure, impact_pressure
 from sim_core.errors import FailureError
-from sim_core.failures.catalogue import FailureDef, FailureSpec, empty_overrides, failure_to_mapping
+from sim_core.failures.catalogue import FailureDef, FailureMapping, FailureSpec, empty_overrides, failure_to_mapping
+
+FailureEvent = dict[str, object]
+"""An event of a failure (``kind``, ``t_s``, ``failure`` as :func:`failure_to_mapping` writes it, ``text``):
+a plain map, for the executive's event list and the wire."""
 
 if TYPE_CHECKING:
     from sim_core.aircraft.model import KernelModel
@@ -62,7 +66,7 @@ class FailureManager:
         self._next_uid = 1
 
     # --- commands -----------------------------------------------------------------------------
-    def arm(self, spec: FailureSpec, t_s: float) -> tuple[int, dict[str, Any]]:
+    def arm(self, spec: FailureSpec, t_s: float) -> tuple[int, FailureEvent]:
         """Arm ``spec`` (validated by :func:`~sim_core.failures.catalogue.failure_from_mapping`); it fires at
         the next :meth:`update` whose conditions hold.  Returns its number and the arming event."""
         if spec.id not in self.known:
@@ -110,7 +114,7 @@ class FailureManager:
                 return a
         raise FailureError(f"no armed failure number {uid}; armed: {', '.join(str(a.uid) for a in self.armed) or 'none'}")
 
-    def clear(self, fid: str, t_s: float, *, why: str = "cleared") -> list[dict[str, Any]]:
+    def clear(self, fid: str, t_s: float, *, why: str = "cleared") -> list[FailureEvent]:
         """End the active failure of ``fid`` and disarm any armed one on it."""
         if fid not in self.active and not any(a.spec.id == fid for a in self.armed):
             raise FailureError(f"{fid} has no active or armed failure; active: {', '.join(self.active) or 'none'}")
@@ -123,7 +127,7 @@ class FailureManager:
             events.append(self._event("failure_cleared", act.spec, t_s, f"{act.spec.describe()} {why} after {t_s - act.on_s:.1f} s"))
         return events
 
-    def clear_all(self, t_s: float) -> list[dict[str, Any]]:
+    def clear_all(self, t_s: float) -> list[FailureEvent]:
         events = []
         for fid in sorted(set(self.active) | {a.spec.id for a in self.armed}):
             events += self.clear(fid, t_s)
@@ -135,11 +139,11 @@ class FailureManager:
         return bool(self.armed or self.active)
 
     # --- stepping -----------------------------------------------------------------------------
-    def update(self, t_s: float, row: dict[str, float], surf: np.ndarray, lever: np.ndarray, *, eps_s: float = 0.0) -> list[dict[str, Any]]:
+    def update(self, t_s: float, row: dict[str, float], surf: np.ndarray, lever: np.ndarray, *, eps_s: float = 0.0) -> list[FailureEvent]:
         """Fire what is due and end what has run its time, at sim time ``t_s`` with the signals
         ``row`` and the surface positions / levers now.  Times within ``eps_s`` (half a step) count
         as reached, so a time on a step boundary is not missed by rounding.  Returns the events."""
-        events: list[dict[str, Any]] = []
+        events: list[FailureEvent] = []
         for fid, act in list(self.active.items()):
             if act.ends_s is not None and t_s + eps_s >= act.ends_s:
                 events += self.clear(fid, t_s, why="ended")
@@ -198,7 +202,7 @@ class FailureManager:
             held["t0"] = _signal(row, "t_s")
         return held
 
-    def _event(self, kind: str, spec: FailureSpec, t_s: float, text: str) -> dict[str, Any]:
+    def _event(self, kind: str, spec: FailureSpec, t_s: float, text: str) -> FailureEvent:
         return {"kind": kind, "t_s": t_s, "failure": failure_to_mapping(spec), "text": text}
 
     # --- effects ------------------------------------------------------------------------------
@@ -273,15 +277,15 @@ class FailureManager:
         return out
 
     # --- observation ----------------------------------------------------------------------------
-    def listing(self, t_s: float) -> dict[str, list[dict[str, Any]]]:
+    def listing(self, t_s: float) -> dict[str, list[FailureMapping]]:
         """Armed failures (with the time to go where it is known) and active ones."""
-        armed = []
+        armed: list[FailureMapping] = []
         for a in self.armed:
-            e = {"uid": a.uid, **failure_to_mapping(a.spec), "trigger": a.spec.trigger.describe()}
+            e: FailureMapping = {"uid": a.uid, **failure_to_mapping(a.spec), "trigger": a.spec.trigger.describe()}
             if a.fire_s is not None:
                 e["fires_in_s"] = max(0.0, a.fire_s - t_s)
             armed.append(e)
-        active = []
+        active: list[FailureMapping] = []
         for act in self.active.values():
             e = {"uid": act.uid, **failure_to_mapping(act.spec), "since_s": act.on_s}
             if act.ends_s is not None:
@@ -289,12 +293,15 @@ class FailureManager:
             active.append(e)
         return {"armed": armed, "active": active}
 
-    def snapshot(self) -> dict[str, Any]:
+    def snapshot(self) -> dict[str, object]:
         return copy.deepcopy({"armed": self.armed, "active": self.active, "next": self._next_uid})
 
-    def restore(self, snap: dict[str, Any]) -> None:
+    def restore(self, snap: dict[str, object]) -> None:
         s = copy.deepcopy(snap)
-        self.armed, self.active, self._next_uid = s["armed"], s["active"], s["next"]
+        armed, active, next_uid = s.get("armed"), s.get("active"), s.get("next")
+        if not (isinstance(armed, list) and isinstance(active, dict) and isinstance(next_uid, int)):
+            raise FailureError("not a snapshot of the failures (FailureManager.snapshot)")
+        self.armed, self.active, self._next_uid = armed, active, next_uid
 
 
 def control_derivatives(sim_model: KernelModel, alpha_rad: float, mach: float, surf: np.ndarray) -> dict[str, float]:
