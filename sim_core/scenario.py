@@ -15,9 +15,10 @@ from typing import Literal, NamedTuple
 import numpy as np
 
 from sim_core.dynamics.state import AttitudeMode
+from sim_core.environment.atmosphere import check_altitude
 from sim_core.environment.vector import GRAVITY_MODELS, ISA_DEV_RANGE_K, MAX_ORIGIN_LAT_DEG, Environment
 from sim_core.environment.weather import WeatherSpec, weather_from_mapping
-from sim_core.errors import ScenarioError, WeatherError
+from sim_core.errors import AltitudeError, ScenarioError, WeatherError
 from sim_core.tomlread import Kind, Reader, load_toml
 from sim_core.units import KG_PER_LB
 
@@ -212,8 +213,11 @@ def _initial(r: Reader) -> InitialCondition:
     if turn is not None and bank is not None:
         r.fail("give turn_rate or bank, not both")
     alt = r.optional_quantity("alt", "length")
-    if alt is not None and not -5000.0 <= alt <= 86000.0:
-        r.fail(f"altitude {alt:.1f} m is outside the 1976 atmosphere's -5..86 km range", r.unit_key("alt", "length")[0])
+    if alt is not None:
+        try:
+            check_altitude(alt)
+        except AltitudeError as exc:
+            r.fail(str(exc), r.unit_key("alt", "length")[0])
     tas = r.optional_quantity("tas", "speed")
     if tas is not None and tas < 0.0:
         r.fail(f"true airspeed must not be negative, got {tas:g} m/s", r.unit_key("tas", "speed")[0])

@@ -21,6 +21,7 @@ from sim_core.aircraft.model import SURFACES
 from sim_core.aircraft.profile import CgEnvelope, Cruise, Geometry, Limits, Profile, Station, Surface, Tank
 from sim_core.aircraft.propulsion import Engine
 from sim_core.aircraft.table_loader import Variables, read_table
+from sim_core.environment.atmosphere import Z_MAX, Z_MIN
 from sim_core.errors import ProfileError
 from sim_core.tomlread import Reader, load_toml
 
@@ -249,6 +250,6 @@ def _limits(r: Reader) -> Limits:
 
 
 def _cruise(r: Reader) -> Cruise:
-    c = Cruise(alt_m=r.quantity("alt", "length", lo=-5000.0, hi=86000.0), tas_mps=r.quantity("tas", "speed", lo=0.0))
+    c = Cruise(alt_m=r.quantity("alt", "length", lo=Z_MIN, hi=Z_MAX), tas_mps=r.quantity("tas", "speed", lo=0.0))
     r.done()
     return c

@@ -11,6 +11,7 @@ import pytest
 
 from sim_core.aircraft.aero import evaluate
 from sim_core.aircraft.loader import load_profile
+from sim_core.aircraft.profile import Profile
 from sim_core.aircraft.propulsion import evaluate_thrust
 from tests.helpers import DATA, M_PER_FT, ftelab
 
@@ -18,7 +19,7 @@ LBF = 4.4482216152605
 
 
 @pytest.fixture(scope="module")
-def f16():  # type: ignore[no-untyped-def]
+def f16() -> Profile:
     return load_profile("f16")
 
 
@@ -28,7 +29,7 @@ def _rows(name: str) -> list[dict[str, str]]:
 
 
 @pytest.mark.parametrize("row", _rows("F16_aero_dml_checkcases.csv"), ids=lambda r: r["name"])
-def test_aero_check_cases(f16, row: dict[str, str]) -> None:  # type: ignore[no-untyped-def]
+def test_aero_check_cases(f16: Profile, row: dict[str, str]) -> None:
     """Oracle: the 16 check cases embedded in NESC F16_aero.dml (total CX..Cn about the moment
     reference); NESC's tolerance, 1e-6."""
     g = lambda k: float(row["in:" + k])  # noqa: E731
@@ -49,7 +50,7 @@ def test_aero_check_cases(f16, row: dict[str, str]) -> None:  # type: ignore[no-
 
 
 @pytest.mark.parametrize("row", _rows("F16_prop_dml_checkcases.csv"), ids=lambda r: r["name"])
-def test_thrust_check_cases(f16, row: dict[str, str]) -> None:  # type: ignore[no-untyped-def]
+def test_thrust_check_cases(f16: Profile, row: dict[str, str]) -> None:
     """Oracle: the 9 check cases embedded in NESC F16_prop.dml, with their own tolerances (the
     power lever angle is the profile's power setting)."""
     t = evaluate_thrust(
@@ -76,7 +77,7 @@ def test_published_trim_through_the_cli() -> None:
     assert abs(doc["cg_x_mac"] - 0.35) < 1e-12
 
 
-def test_profile_reproduces_the_published_mass_properties(f16) -> None:  # type: ignore[no-untyped-def]
+def test_profile_reproduces_the_published_mass_properties(f16: Profile) -> None:
     """Oracle: F16_inertia.dml / Stevens & Lewis: 637.1595 slug, Ixx 9496, Iyy 55814, Izz 63100,
     Ixz 982 slug ft^2 at the default loading (the profile backs the empty aircraft out of them)."""
     from sim_core.aircraft.mass import M_J, M_MASS

@@ -7,6 +7,7 @@ turning our attitude into the reference's Earth-fixed NED frame (TM Vol. I: a ro
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -98,10 +99,10 @@ def test_case02_tumbling_brick_rates_and_attitude(case02: dict[str, np.ndarray])
     assert worst < 0.01, worst
 
 
-def test_case04_adaptive_integrator_agrees(tmp_path: pytest.TempPathFactory) -> None:
+def test_case04_adaptive_integrator_agrees(tmp_path: Path) -> None:
     """Oracle: NESC case 4 again, with scipy's adaptive DOP853 between 0.1 s steps (the
     verification-run option): altitude within 0.05 ft, down velocity within 0.01 ft/s."""
-    out = tmp_path / "case04_adaptive.csv"  # type: ignore[operator]
+    out = tmp_path / "case04_adaptive.csv"
     ftelab(
         "run",
         "nesc_sphere",

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 import pytest
 
-from sim_core.aircraft.aero import AeroModel, Term
+from sim_core.aircraft.aero import AeroModel, ForceAxes, MomentAxes, Term
 from sim_core.aircraft.mass import MassModel, inertia_tensor
 from sim_core.aircraft.profile import CgEnvelope, Cruise, Geometry, Limits, Profile, Surface, Tank
 from sim_core.aircraft.propulsion import Engine
@@ -28,8 +30,8 @@ def make_profile(
     mass_kg: float = 1000.0,
     inertia: tuple[float, float, float, float] = (1000.0, 2000.0, 2500.0, 0.0),
     terms: tuple[Term, ...] = (),
-    force_axes: str = "body",
-    moment_axes: str = "body",
+    force_axes: ForceAxes = "body",
+    moment_axes: MomentAxes = "body",
     engines: tuple[Engine, ...] = (),
     tanks: tuple[Tank, ...] = (),
     moment_reference: tuple[float, float, float] = (0.0, 0.0, 0.0),
@@ -45,12 +47,12 @@ def make_profile(
         mass=MassModel(mass_kg, np.zeros(3), inertia_tensor(ixx, iyy, izz, ixz), np.zeros((0, 3)), tank_positions),
         stations=(), tanks=tanks, engines=engines,
         surfaces=surfaces or {"elevator": no, "aileron": no, "rudder": no, "flap": no},
-        aero=AeroModel("tables", force_axes, moment_axes, terms, np.array(moment_reference)),  # type: ignore[arg-type]
+        aero=AeroModel("tables", force_axes, moment_axes, terms, np.array(moment_reference)),
         limits=Limits(1e9, 1e9, 1e9, 1.0, CgEnvelope(np.array([0.0]), np.array([-10.0]), np.array([10.0]))),
         cruise=Cruise(alt_m=1000.0, tas_mps=50.0),
     )  # fmt: skip
 
 
 @pytest.fixture
-def profile_factory():  # type: ignore[no-untyped-def]
+def profile_factory() -> Callable[..., Profile]:
     return make_profile

@@ -7,16 +7,16 @@ import math
 import numpy as np
 import pytest
 
-from sim_core.aircraft.profile import Surface, Tank
+from sim_core.aircraft.profile import Profile, Surface, Tank
 from sim_core.dynamics.state import P, Q, R
 from sim_core.scenario import InitialCondition, Scenario, ScriptedInput
 from sim_core.simulation import Simulation
 from tests.sim_core.conftest import make_engine, make_profile
 
 
-def _sim(profile, **kw) -> Simulation:  # type: ignore[no-untyped-def]
+def _sim(profile: Profile, inputs: tuple[ScriptedInput, ...] = ()) -> Simulation:
     ic = InitialCondition(trim=False, alt_m=3000.0, tas_mps=0.0, velocity_body_mps=(0.0, 0.0, 0.0))
-    return Simulation(profile, Scenario(initial=ic, **kw), dt=0.01)
+    return Simulation(profile, Scenario(initial=ic, inputs=inputs), dt=0.01)
 
 
 def test_rate_limit_and_travel() -> None:
@@ -51,7 +51,7 @@ def test_first_order_lag() -> None:
     assert np.allclose(rec[:, i], 0.01 * (1.0 - np.exp(-rec[:, 0] / 0.05)), atol=1e-15)
 
 
-def _twin(left_running: bool = True):  # type: ignore[no-untyped-def]
+def _twin() -> Profile:
     engines = (make_engine(name="L", y=-2.0, thrust_n=1000.0), make_engine(name="R", y=2.0, thrust_n=1000.0))
     tanks = (Tank("t", np.zeros(3), 100.0, 100.0),)
     return make_profile(engines=engines, tanks=tanks, inertia=(1000.0, 2000.0, 2500.0, 0.0))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sim_core.errors import ScenarioError
-from sim_core.scenario import ScriptedInput, load_scenario
+from sim_core.scenario import InputShape, ScriptedInput, load_scenario
 
 
 @pytest.mark.parametrize(
@@ -22,10 +22,10 @@ from sim_core.scenario import ScriptedInput, load_scenario
         ("ramp", [0, 0.5, 1, 1, 1, 1, 1, 1, 1]),
     ],
 )
-def test_input_shapes(shape: str, expected: list[float]) -> None:
+def test_input_shapes(shape: InputShape, expected: list[float]) -> None:
     """Oracle: the textbook definitions of the test inputs (e.g. Klein & Morelli, *Aircraft
     System Identification*, 2006, ch. 9): the 3-2-1-1 is +3, -2, +1, -1 units of width."""
-    si = ScriptedInput("elevator", shape, start_s=1.0, amplitude=1.0, width_s=1.0)  # type: ignore[arg-type]
+    si = ScriptedInput("elevator", shape, start_s=1.0, amplitude=1.0, width_s=1.0)
     t = (
         np.array([0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5])
         if shape != "ramp"
@@ -126,7 +126,7 @@ def test_weather_and_failures_in_a_scenario_file(tmp_path: Path) -> None:
         '[[failures]]\nid = "rudder"\nmode = "jam"\nat_s = 0.5\nuntil_s = 1.0\n'
     )
     scen = load_scenario(path)
-    assert scen.weather.turbulence.intensity == "light" and scen.failures[0][0]["id"] == "rudder"
+    assert scen.weather is not None and scen.weather.turbulence.intensity == "light" and scen.failures[0][0]["id"] == "rudder"
     runs = []
     for _ in range(2):
         sim = Simulation("navion", scen)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sim_core.aircraft import aero
-from sim_core.aircraft.aero import AeroModel, Term, derivative_terms, evaluate
+from sim_core.aircraft.aero import AeroModel, ForceAxes, Term, derivative_terms, evaluate
 from sim_core.aircraft.tables import Axis, Table
 from sim_core.dynamics.eom import derivatives
 from sim_core.scenario import InitialCondition, Scenario
@@ -16,7 +16,7 @@ from sim_core.simulation import Simulation
 from tests.sim_core.conftest import make_profile
 
 
-def _eval(model: AeroModel, **kw) -> np.ndarray:  # type: ignore[no-untyped-def]
+def _eval(model: AeroModel, **kw: float) -> np.ndarray:
     return evaluate(model, span_m=10.0, mac_m=2.0, tas_mps=50.0, **kw)
 
 
@@ -41,12 +41,12 @@ def test_mach_table_term() -> None:
 
 
 @pytest.mark.parametrize("axes", ["stability", "wind"])
-def test_drag_and_lift_directions(axes: str) -> None:
+def test_drag_and_lift_directions(axes: ForceAxes) -> None:
     """Oracle: first principles: drag acts against the relative wind's x-z projection (stability)
     or the relative wind itself (wind axes); lift is perpendicular to it in the x-z plane.  A body
     at rest in a wind from ahead-below (alpha = 10 deg, beta = 5 deg) with CD = 0.1, CL = 0.5."""
     lift = "CL"
-    terms = derivative_terms({"CD": {(): 0.1}, lift: {(): 0.5}}, {}, axes)  # type: ignore[arg-type]
+    terms = derivative_terms({"CD": {(): 0.1}, lift: {(): 0.5}}, {}, axes)
     prof = make_profile(terms=terms, force_axes=axes, moment_axes="body")
     a, b = math.radians(10.0), math.radians(5.0)
     v_air = 40.0 * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])

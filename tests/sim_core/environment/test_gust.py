@@ -3,19 +3,20 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import pytest
 
-from sim_core.environment.gust import CosineGust
+from sim_core.environment.gust import CosineGust, GustShape
 from sim_core.errors import WeatherError
 
 
 @pytest.mark.parametrize("shape", ["full", "hold"])
-def test_rise_matches_8785c(shape: str) -> None:
+def test_rise_matches_8785c(shape: GustShape) -> None:
     """Oracle: MIL-F-8785C §3.7.4 as implemented by MATLAB's Discrete Wind Gust Model block:
     v(x) = (vm/2)(1 - cos(pi x/dm)) on 0..dm; 0 before; the peak is vm at x = dm; vm/2 at dm/2;
     (1 - cos(pi/4))/2 = 0.14645 vm at dm/4."""
-    g = CosineGust(amplitude_mps=6.0, length_m=120.0, axis="w", shape=shape)  # type: ignore[arg-type]
+    g = CosineGust(amplitude_mps=6.0, length_m=120.0, axis="w", shape=shape)
     assert g.value(-1.0) == 0.0 and g.value(0.0) == 0.0
     assert g.value(120.0) == pytest.approx(6.0, rel=1e-15)
     assert g.value(60.0) == pytest.approx(3.0, rel=1e-12)
@@ -53,7 +54,7 @@ def test_full_falls_back_and_ends() -> None:
         ({"amplitude_mps": 5.0, "length_m": 100.0, "axis": "w", "shape": "half"}, "shape"),
     ],
 )
-def test_bad_gusts(kwargs: dict, words: str) -> None:
+def test_bad_gusts(kwargs: dict[str, Any], words: str) -> None:  # deliberately ill-typed values
     """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
     naming what is wrong."""
     with pytest.raises(WeatherError, match=words):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -80,7 +81,7 @@ def test_directions() -> None:
         ({"eps_m": 0.0}, "eps_m"),
     ],
 )
-def test_bad_microbursts(kwargs: dict, words: str) -> None:
+def test_bad_microbursts(kwargs: dict[str, Any], words: str) -> None:  # deliberately ill-typed values
     """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
     naming what is wrong (eps < z*, R > 0, ...)."""
     base = {"north_m": 0.0, "east_m": 0.0, "radius_m": 1000.0, "u_max_mps": 20.0}

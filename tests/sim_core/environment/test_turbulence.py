@@ -11,6 +11,7 @@ for v and w (rho = (1 - V tau/2L) e^(-V tau/L)).  Fixed seeds make the outcome d
 from __future__ import annotations
 
 import math
+from typing import Any, Callable
 
 import mpmath
 import numpy as np
@@ -22,6 +23,7 @@ from scipy.signal import welch
 from sim_core.environment.turbulence import (
     C_SIGMA_P,
     Dryden,
+    Intensity,
     TurbulenceSpec,
     analytic_psd_p,
     analytic_psd_q,
@@ -87,13 +89,21 @@ def test_spectra_of_both_documents_agree() -> None:
         assert np.allclose(phi_1797, phi_8785, rtol=1e-12)
 
 
+def _parameters(intensity: Intensity) -> tuple[float, float]:
+    """(w20_mps, poe) of a turbulence category."""
+    p = TurbulenceSpec(intensity=intensity).parameters()
+    assert p is not None
+    return p
+
+
 def test_poe_table_at_2000_ft() -> None:
     """Oracle: MIL-F-8785C Fig. 7 (p. 49, as tabulated in JSBSim FGWinds.cpp): at 2000 ft the table
     interpolated by hand gives light 6.96, moderate 9.73 and severe 18.28 ft/s (the 1e-2, 1e-3, 1e-5
     rows), isotropic; unrounded (linear between 1750 and 3750 ft, 1/8 of the way): 6.9625, 9.725,
     18.275."""
-    for intensity, rounded, exact in (("light", 6.96, 6.9625), ("moderate", 9.73, 9.725), ("severe", 18.28, 18.275)):
-        w20, poe = TurbulenceSpec(intensity=intensity).parameters()  # type: ignore[arg-type, misc]
+    cases: tuple[tuple[Intensity, float, float], ...] = (("light", 6.96, 6.9625), ("moderate", 9.73, 9.725), ("severe", 18.28, 18.275))
+    for intensity, rounded, exact in cases:
+        w20, poe = _parameters(intensity)
         s = intensities_mps(2000.0 * FT, w20, poe)
         assert s[0] == s[1] == s[2] and s[0] / FT == pytest.approx(exact, rel=1e-12) and abs(s[0] / FT - rounded) <= 0.0051
 
@@ -101,8 +111,9 @@ def test_poe_table_at_2000_ft() -> None:
 def test_categories_w20() -> None:
     """Oracle: the MathWorks Aerospace Blockset "Dryden Wind Turbulence Model" reference page (after
     MIL-F-8785C): W20 = 15 / 30 / 45 kt for light / moderate / severe = 7.72 / 15.43 / 23.15 m/s."""
-    for intensity, want in (("light", 7.72), ("moderate", 15.43), ("severe", 23.15)):
-        w20, _ = TurbulenceSpec(intensity=intensity).parameters()  # type: ignore[arg-type, misc]
+    cases: tuple[tuple[Intensity, float], ...] = (("light", 7.72), ("moderate", 15.43), ("severe", 23.15))
+    for intensity, want in cases:
+        w20, _ = _parameters(intensity)
         assert abs(w20 - want) <= 0.005
 
 
@@ -207,7 +218,7 @@ def test_stationary_variance_by_lyapunov(dt: float) -> None:
         assert solve_discrete_lyapunov(np.array([[a]]), np.array([[b * b]]))[0, 0] == pytest.approx(1.0, rel=1e-9)
 
 
-def _alias(fn, omega: np.ndarray, omega_s: float, k: int = 2000) -> np.ndarray:  # type: ignore[no-untyped-def]
+def _alias(fn: Callable[[np.ndarray], np.ndarray], omega: np.ndarray, omega_s: float, k: int = 2000) -> np.ndarray:
     """sum_k Phi(|omega + k omega_s|): the spectrum of the samples of a continuous process."""
     ks = np.arange(-k, k + 1)[:, None]
     return fn(np.abs(omega[None, :] + ks * omega_s)).sum(axis=0)
@@ -436,7 +447,7 @@ def test_intensity_change_scales_output() -> None:
         ({"spec": "9490d"}, "spec"),
     ],
 )
-def test_bad_specs(kwargs: dict, words: str) -> None:
+def test_bad_specs(kwargs: dict[str, Any], words: str) -> None:  # deliberately ill-typed values
     """Oracle: the documented contract (docs/weather.md): a bad value is refused with a message
     naming what is wrong."""
     with pytest.raises(WeatherError, match=words):

@@ -147,7 +147,7 @@ def test_bundled_presets() -> None:
         ({"clouds": [{"base_ft": 1000, "tops_ft": 2000, "cover": "lots"}]}, r"clouds\[0\]\.cover"),
     ],
 )
-def test_errors_name_the_key_path(patch: dict, where: str) -> None:
+def test_errors_name_the_key_path(patch: dict[str, object], where: str) -> None:
     """Oracle: the documented contract (docs/weather.md): the reader is strict; an unknown key, a
     missing key or a bad value is an error naming the key path."""
     data = {k: v for k, v in EXAMPLE.items() if k not in patch} | patch
@@ -171,7 +171,7 @@ def test_catalogue_covers_the_mapping() -> None:
     for k, v in weather_to_mapping(spec).items():
         if isinstance(v, dict):
             keys |= {f"{k}.{kk}" for kk in v}
-        elif isinstance(v, list):
+        elif isinstance(v, list) and isinstance(v[0], dict):
             keys |= {f"{k}[].{kk}" for kk in v[0]}
         else:
             keys.add(k)
@@ -182,9 +182,18 @@ def test_catalogue_covers_the_mapping() -> None:
 
 
 # --- the runtime field ----------------------------------------------------------------------------
-def _sample(ws: WeatherState, **kw):  # type: ignore[no-untyped-def]
-    args = dict(t_s=0.0, north_m=0.0, east_m=0.0, alt_msl_m=500.0, terrain_m=0.0, tas_mps=60.0, dcm_body_from_ned=LEVEL) | kw
-    return ws.sample(1 / 100, **args)
+def _sample(
+    ws: WeatherState,
+    *,
+    north_m: float = 0.0,
+    east_m: float = 0.0,
+    alt_msl_m: float = 500.0,
+    terrain_m: float = 0.0,
+    dcm_body_from_ned: np.ndarray = LEVEL,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One 10-ms sample at 60 m/s true airspeed."""
+    where = {"north_m": north_m, "east_m": east_m, "alt_msl_m": alt_msl_m, "terrain_m": terrain_m}
+    return ws.sample(1 / 100, t_s=0.0, tas_mps=60.0, dcm_body_from_ned=dcm_body_from_ned, **where)
 
 
 def test_active() -> None:
