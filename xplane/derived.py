@@ -1,7 +1,7 @@
 """Signals the link derives from what X-Plane sends (the catalogues' ``[unmapped]`` reasons), pure.
 
 * ``eas_mps`` = TAS sqrt(rho / rho0) and ``qbar_pa`` = rho TAS^2 / 2, from the true airspeed and
-  the ambient density (rho0 = 1.225 kg/m^3, ISO 2533:1975 sea level);
+  the ambient density (rho0, the standard sea-level density of U.S. Standard Atmosphere 1976);
 * ``track_rad`` = atan2(vx, -vz) and ``gamma_rad`` = atan2(vy, hypot(vx, vz)) from X-Plane's
   local (OpenGL: x east, y up, z south) velocity, aux ``local_v[xyz]_mps`` (``vs_mps`` stands in
   for vy when that one is not read);
@@ -16,8 +16,9 @@ import math
 from collections.abc import Collection, Mapping, MutableMapping
 
 from sim_core.environment.earth import north_east_from_lat_lon
+from sim_core.units import RHO_SL
 
-RHO_SL_KGPM3 = 1.225  # ISO 2533:1975 sea-level density
+RHO_SL_KGPM3 = RHO_SL  # standard sea-level density (U.S. Standard Atmosphere 1976, sim_core.units)
 
 DERIVED: dict[str, tuple[str, ...]] = {
     "eas_mps": ("tas_mps", "rho_kgpm3"),

@@ -18,6 +18,7 @@ from textual.widgets import Button, Input, Label, Select, Static
 from console.forms import drop_down, field_text, form_row
 from console.panels import weather_form as wf
 from console.store import Store
+from sim_core.units import P_SL, PA_PER_HPA
 
 INPUTS = {
     "surface-from": "surface_from", "surface-speed": "surface_speed", "turb-w20": "w20", "turb-seed": "seed",
@@ -85,7 +86,7 @@ class WeatherForm(Vertical):
                     yield form_row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
                     yield Label("Atmosphere", classes="section")
                     yield form_row("ISA deviation (K = °C)", Input("0", compact=True, id="isa"))
-                    yield form_row("QNH (hPa)", Input("1013.25", compact=True, id="qnh"))
+                    yield form_row("QNH (hPa)", Input(f"{P_SL / PA_PER_HPA:g}", compact=True, id="qnh"))
                     yield form_row(
                         "visibility",
                         Input("40", compact=True, id="vis"),

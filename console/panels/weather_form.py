@@ -15,7 +15,7 @@ from typing import Any
 
 from console.units import DEG, FT, KT, parse_number, parse_whole
 from console.values import mapping, number
-from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, PA_PER_HPA, RAD_PER_DEG
+from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_KT, P_SL, PA_PER_HPA, RAD_PER_DEG
 
 VIS_UNITS: dict[str, float] = {"m": 1.0, "km": 1000.0, "sm": 5280.0 * M_PER_FT, "nmi": M_PER_NMI}
 """Visibility unit -> m per unit (a statute mile is 5280 ft exactly, NIST SP 811 B.8)."""
@@ -54,7 +54,7 @@ class FormValues:
     """probability of exceedance, one of :data:`POES`"""
     isa: str = "0"
     """K (the same number in deg C)"""
-    qnh: str = "1013.25"
+    qnh: str = f"{P_SL / PA_PER_HPA:g}"
     """hPa"""
     visibility: str = "40"
     """in ``vis_unit``, one of :data:`VIS_UNITS`"""
@@ -112,7 +112,7 @@ def form_from_weather(w: dict[str, Any], vis_unit: str = "km") -> FormValues:
     else:
         fv.intensity = str(t.get("intensity", "none"))
     fv.isa = fmt(number(w.get("isa_dev_k"), 0.0), 2)
-    fv.qnh = fmt(number(w.get("qnh_pa"), 101325.0) / PA_PER_HPA, 2)
+    fv.qnh = fmt(number(w.get("qnh_pa"), P_SL) / PA_PER_HPA, 2)
     fv.visibility = fmt(number(w.get("visibility_m"), 40000.0) / VIS_UNITS[fv.vis_unit], 3)
     fv.precipitation = str(w.get("precipitation", "none"))
     fv.precipitation_type = str(w.get("precipitation_type", "rain"))
@@ -281,6 +281,6 @@ def summary(w: dict[str, Any] | None) -> str:
     elif "w20_mps" in t:
         parts.append(f"turbulence W20 {fmt(number(t.get('w20_mps'), 0.0) * KT, 0)} kt")
     parts.append(f"ISA{number(w.get('isa_dev_k'), 0.0):+g}")
-    parts.append(f"QNH {fmt(number(w.get('qnh_pa'), 101325.0) / PA_PER_HPA, 1)}")
+    parts.append(f"QNH {fmt(number(w.get('qnh_pa'), P_SL) / PA_PER_HPA, 1)}")
     parts.append(f"vis {fmt(number(w.get('visibility_m'), 40000.0) / 1000.0, 1)} km")
     return ", ".join(parts)

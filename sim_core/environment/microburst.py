@@ -1,8 +1,9 @@
 """The Oseguera-Bowles downburst: an axisymmetric stagnation-point flow that satisfies continuity.
 
 Source: R. M. Oseguera and R. L. Bowles, "A simple, analytic 3-dimensional downburst model based
-on boundary layer stagnation flow", NASA TM-100632, July 1988 (errata Oct 1988), in the form
-reproduced in reference/turbulence.md §5 (continuity verified symbolically there):
+on boundary layer stagnation flow", NASA TM-100632, July 1988 (errata Oct 1988), in the form in
+which its equations are commonly reproduced; the pair satisfies continuity, (1/r) d(r u_r)/dr +
+dw/dh = 0 (``tests/sim_core/environment/test_microburst.py`` checks it):
 
 * radial outflow  ``u_r(r, h) = (lambda R^2 / (2 r)) [1 - e^(-(r/R)^2)] [e^(-h/z*) - e^(-h/eps)]``;
 * vertical (up)   ``w(r, h) = -lambda [eps (e^(-h/eps) - 1) - z* (e^(-h/z*) - 1)] e^(-(r/R)^2)`` (< 0: down).
@@ -19,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from sim_core.environment.validate import finite_fields, within
 from sim_core.errors import WeatherError
 
 
@@ -57,18 +59,11 @@ class Microburst:
     """The scale factor lambda (1/s), derived from ``u_max_mps``."""
 
     def __post_init__(self) -> None:
-        for name in ("north_m", "east_m", "radius_m", "u_max_mps", "z_star_m", "eps_m"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise WeatherError(f"microburst: {name} must be a finite number, got {v!r}")
-        if not RADIUS_RANGE_M[0] <= self.radius_m <= RADIUS_RANGE_M[1]:
-            raise WeatherError(f"microburst: radius {self.radius_m:g} m is outside {RADIUS_RANGE_M[0]:g}..{RADIUS_RANGE_M[1]:g} m")
-        if not 0.0 <= self.u_max_mps <= MAX_U_MPS:
-            raise WeatherError(f"microburst: peak outflow {self.u_max_mps:g} m/s is outside 0..{MAX_U_MPS:g} m/s")
-        for name in ("z_star_m", "eps_m"):
-            v = getattr(self, name)
-            if not DEPTH_RANGE_M[0] <= v <= DEPTH_RANGE_M[1]:
-                raise WeatherError(f"microburst: {name} {v:g} m is outside {DEPTH_RANGE_M[0]:g}..{DEPTH_RANGE_M[1]:g} m")
+        finite_fields(self, ("north_m", "east_m", "radius_m", "u_max_mps", "z_star_m", "eps_m"), "microburst")
+        within("microburst", "radius", self.radius_m, RADIUS_RANGE_M, "m")
+        within("microburst", "peak outflow", self.u_max_mps, (0.0, MAX_U_MPS), "m/s")
+        within("microburst", "z_star_m", self.z_star_m, DEPTH_RANGE_M, "m")
+        within("microburst", "eps_m", self.eps_m, DEPTH_RANGE_M, "m")
         if not self.eps_m < self.z_star_m:
             raise WeatherError(f"microburst: eps ({self.eps_m:g} m) must be below z* ({self.z_star_m:g} m)")
         hm = self.h_peak_m

@@ -26,6 +26,7 @@ from sim_core.environment.weather import (
 from sim_core.environment.wind import WindLayer, WindProfile, mean_wind_ned
 from sim_core.errors import WeatherError
 from sim_core.scenario import Scenario
+from sim_core.units import P_SL
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
@@ -66,7 +67,7 @@ def test_round_trip_is_exact() -> None:
         ),
         turbulence=TurbulenceSpec(spec="1797", w20_mps=1.0 / 3.0, poe=1e-6, seed=2**62 + 1),
         isa_dev_k=-12.345678901234567,
-        qnh_pa=101325.0 / 3.0 * 3.0,
+        qnh_pa=P_SL / 3.0 * 3.0,
         visibility_m=1.0 / 7.0,
         precipitation="moderate",
         precipitation_type="snow",
@@ -91,7 +92,8 @@ def test_presets_file_round_trip(tmp_path: Path) -> None:
 
 
 def test_bad_presets_file_is_left_alone(tmp_path: Path) -> None:
-    """Oracle: design.md: bad input gets a clear error and changes nothing."""
+    """Oracle: the documented contract (docs/weather.md): bad input is refused with a message naming
+    the key, and nothing changes."""
     path = tmp_path / "bad.toml"
     path.write_text("[x]\nvisibility_m = -5\n")
     with pytest.raises(WeatherError, match=r"x\.visibility_m"):
@@ -145,9 +147,9 @@ def test_bundled_presets() -> None:
         ({"clouds": [{"base_ft": 1000, "tops_ft": 2000, "cover": "lots"}]}, r"clouds\[0\]\.cover"),
     ],
 )
-def test_errors_name_the_key_path(patch: dict, where: str) -> None:
-    """Oracle: design.md: the reader is strict; an unknown key, a missing key or a bad value is an
-    error naming the key path."""
+def test_errors_name_the_key_path(patch: dict[str, object], where: str) -> None:
+    """Oracle: the documented contract (docs/weather.md): the reader is strict; an unknown key, a
+    missing key or a bad value is an error naming the key path."""
     data = {k: v for k, v in EXAMPLE.items() if k not in patch} | patch
     with pytest.raises(WeatherError, match=where):
         weather_from_mapping(data, "example")
@@ -169,7 +171,7 @@ def test_catalogue_covers_the_mapping() -> None:
     for k, v in weather_to_mapping(spec).items():
         if isinstance(v, dict):
             keys |= {f"{k}.{kk}" for kk in v}
-        elif isinstance(v, list):
+        elif isinstance(v, list) and isinstance(v[0], dict):
             keys |= {f"{k}[].{kk}" for kk in v[0]}
         else:
             keys.add(k)
@@ -180,9 +182,18 @@ def test_catalogue_covers_the_mapping() -> None:
 
 
 # --- the runtime field ----------------------------------------------------------------------------
-def _sample(ws: WeatherState, **kw):  # type: ignore[no-untyped-def]
-    args = dict(t_s=0.0, north_m=0.0, east_m=0.0, alt_msl_m=500.0, terrain_m=0.0, tas_mps=60.0, dcm_body_from_ned=LEVEL) | kw
-    return ws.sample(1 / 100, **args)
+def _sample(
+    ws: WeatherState,
+    *,
+    north_m: float = 0.0,
+    east_m: float = 0.0,
+    alt_msl_m: float = 500.0,
+    terrain_m: float = 0.0,
+    dcm_body_from_ned: np.ndarray = LEVEL,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One 10-ms sample at 60 m/s true airspeed."""
+    where = {"north_m": north_m, "east_m": east_m, "alt_msl_m": alt_msl_m, "terrain_m": terrain_m}
+    return ws.sample(1 / 100, t_s=0.0, tas_mps=60.0, dcm_body_from_ned=dcm_body_from_ned, **where)
 
 
 def test_active() -> None:
