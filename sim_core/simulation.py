@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence, cast
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -46,7 +46,7 @@ from sim_core.environment.weather import WeatherSpec, WeatherState
 from sim_core.errors import DivergenceError, FailureError, ScenarioError, SimError
 from sim_core.failures.catalogue import FailureDef, FailureSpec, catalogue, failure_from_mapping
 from sim_core.failures.manager import FailureManager, control_derivatives
-from sim_core.scenario import CONTROLS, SHAPES, InputShape, Integrator, Loading, Scenario, ScriptedInput
+from sim_core.scenario import CONTROLS, SHAPES, Integrator, Loading, Scenario, ScriptedInput
 
 DEFAULT_DT = 1.0 / 120.0
 PILOT_INPUTS = ("stick_pitch", "stick_roll", "pedal")
@@ -313,7 +313,7 @@ class Simulation:
         if not (math.isfinite(amplitude) and math.isfinite(width_s) and math.isfinite(delay_s)) or width_s <= 0.0 or delay_s < 0.0:
             raise SimError("amplitude must be finite, width_s > 0 and delay_s >= 0")
         start = self.time_s - self._input_t0 + delay_s
-        si = ScriptedInput(control=control, shape=cast(InputShape, shape), start_s=start, amplitude=amplitude, width_s=width_s)
+        si = ScriptedInput(control=control, shape=shape, start_s=start, amplitude=amplitude, width_s=width_s)
         self._injected.append(si)
         return si
 

@@ -1,4 +1,4 @@
-"""The dependency rules of design.md, read from the sources."""
+"""The dependency rules of docs/architecture.md, read from the sources."""
 
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_sim_core_is_pure() -> None:
-    """Oracle: design.md: sim_core imports only numpy/scipy/numba/msgpack and the standard
+    """Oracle: docs/architecture.md: sim_core imports only numpy/scipy/numba/msgpack and the standard
     library; never sockets, threads, asyncio, UI or an upper layer."""
     for path in (ROOT / "sim_core").rglob("*.py"):
         bad = _imports(path) & FORBIDDEN_IN_SIM_CORE
@@ -47,7 +47,7 @@ CONSOLE_FTELAB = {"ftelab.client", "ftelab.wire"}
 
 
 def test_console_talks_only_through_the_wire() -> None:
-    """Oracle: design.md: console imports sim_core's vocabulary (signals, units), the wire codec and
+    """Oracle: docs/architecture.md: console imports sim_core's vocabulary (signals, units), the wire codec and
     the client library (ftelab.client, ftelab.wire) only."""
     for path in (ROOT / "console").rglob("*.py"):
         tree = ast.parse(path.read_text())
@@ -64,13 +64,13 @@ def test_console_talks_only_through_the_wire() -> None:
 
 
 def test_xplane_does_not_import_upper_layers() -> None:
-    """Oracle: design.md: sim_core <- xplane <- ftelab; xplane never imports ftelab or console."""
+    """Oracle: docs/architecture.md: sim_core <- xplane <- ftelab; xplane never imports ftelab or console."""
     for path in (ROOT / "xplane").rglob("*.py"):
         assert not (_imports(path) & {"ftelab", "console"}), path
 
 
 def test_signal_docs_match_the_table() -> None:
-    """Oracle: design.md: docs/signals.md is the documented vocabulary; it lists every signal of
+    """Oracle: docs/architecture.md: docs/signals.md is the documented vocabulary; it lists every signal of
     sim_core/signals.py with its unit (and nothing the code does not publish)."""
     import re
 

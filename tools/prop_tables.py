@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import sys
 
-from sim_core.environment.atmosphere import RHO_SL, air
-from sim_core.units import M_PER_FT, N_PER_LBF, W_PER_HP
+from sim_core.environment.atmosphere import air
+from sim_core.units import M_PER_FT, N_PER_LBF, RHO_SL, W_PER_HP
 
 ALT_FT = [0.0, 5000.0, 10000.0, 15000.0, 20000.0, 25000.0]
 MACH = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5]

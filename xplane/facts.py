@@ -3,9 +3,11 @@ its source and status, so that a fact is corrected here and nowhere else.
 
 ``status`` is ``"sourced"`` (stated by a source we read, or shown by a real datagram in
 ``tests/xplane/vectors``) or ``"UNVERIFIED"`` (inferred, assumed, or stated only by a source that
-disagrees with another; check it against a real X-Plane).  Source tags S1..S11 are those of the
-research note ``xplane-udp.md`` (section in brackets); "DR10.41" is X-Plane 10.41's DataRefs.txt
-("2 1041", der-On/X-Plane-Dataref-Search@5649777); "vector:NAME" is a test vector.
+disagrees with another; check it against a real X-Plane).  Source tags S1..S11 are the sources of
+:data:`SOURCES`, with the topic in brackets ([1] transport, [2] messages, [3] DATA rows, [4] version
+differences, [5] datarefs, [8] driving X-Plane's display without its physics); "DR10.41" is X-Plane
+10.41's DataRefs.txt ("2 1041", der-On/X-Plane-Dataref-Search@5649777); "vector:NAME" is a test
+vector.
 
 The dataref catalogues (``xplane/datarefs/*.toml``) refer to these facts by key: a value written
 ``"fact:KEY"`` there is replaced by the fact's value when the catalogue is loaded, and an entry's
@@ -22,6 +24,23 @@ from xplane.errors import XPlaneError
 
 Status = Literal["sourced", "UNVERIFIED"]
 VERSIONS: tuple[int, ...] = (10, 11, 12)
+
+SOURCES: dict[str, str] = {
+    "S1": "Laminar Research, 'Exchanging Data with X-Plane.rtfd' (X-Plane 12 edition; 'Sending Data to X-Plane.rtfd' "
+    "in X-Plane 10/11), Instructions/X-Plane SPECS from Austin/",
+    "S2": "Avacee/XPlane-Wireshark-Dissector-C, packet-xplane.c (b636e4e): packet lengths, offsets, the DATA index table",
+    "S3": "XPPython3 documentation, 'Standalone Python & UDP' (xppython3.readthedocs.io/en/latest/development/udp/)",
+    "S4": "charlylima/XPlaneUDP, XPlaneUdp.py (commits 3f44585 and 81fcd81)",
+    "S5": "ArduPilot, libraries/SITL/SIM_XPlane.cpp and .h",
+    "S6": "nasa/XPlaneConnect (11a5f35): xpcPlugin/MessageHandlers.cpp, DataManager.cpp, Python3/src/xpc/__init__.py",
+    "S7": "X-Plane DataRefs.txt: 12.1.0 ('2 1210'), 10.41 ('2 1041'), and an X-Plane 11 list of names",
+    "S8": "X-Plane SDK, 'Positioning Aircraft in X-Plane' (developer.x-plane.com/article/movingtheplane/) and the SDK "
+    "wiki pages sim/operation/override/override_planepath and sim/flightmodel/position/q",
+    "S9": "sisl/XPlaneConnectX, Python3/XPlaneConnectX.py (2024)",
+    "S10": "leleopard/pyXPUDPServer, pyxpudpserver/XPlaneUDPServer.py (2024)",
+    "S11": "X-Plane SDK, 'X-Plane Web API' (developer.x-plane.com/article/x-plane-web-api), X-Plane >= 12.1.1",
+}
+"""The sources the facts' tags name."""
 
 
 @dataclass(frozen=True)

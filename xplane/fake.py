@@ -4,7 +4,7 @@ protocol, that version's header quirks and dataref set, and our own engine as it
 datarefs are :mod:`xplane.fake_store`, and what it makes of the DREFs written to it
 :mod:`xplane.fake_writes`.
 
-What it emulates (the research note's section 9):
+What it emulates (what X-Plane does according to the sources of :data:`xplane.facts.SOURCES`):
 
 * **Sockets**: one unicast socket (``port``, 0 = any free one), every datagram waiting on it read
   at once (what arrived before a frame is taken before it); replies go back to the sender's exact

@@ -20,7 +20,7 @@ from sim_core.dynamics.jit import hot_loop, kernel_function
 from sim_core.dynamics.outputs import compute_signals
 from sim_core.dynamics.step import OK, step
 
-ModelLeaves = tuple[np.ndarray | float | int, ...]
+ModelLeaves = tuple[object, ...]
 """A :class:`~sim_core.aircraft.model.KernelModel` flattened (:func:`~sim_core.aircraft.model.flatten_model`)."""
 
 

@@ -39,10 +39,10 @@ from sim_core.dynamics.eom import derivatives
 from sim_core.dynamics.frames import euler_from_quat
 from sim_core.dynamics.jit import kernel_function
 from sim_core.dynamics.state import ATT, POS, P, Q, R, U, V, W
-from sim_core.environment.atmosphere import RHO_SL, cas_from_impact_pressure, impact_pressure
+from sim_core.environment.atmosphere import cas_from_impact_pressure, impact_pressure
 from sim_core.environment.earth import lat_lon_from_north_east
 from sim_core.environment.vector import E_LAT0, E_LON0, E_TERRAIN
-from sim_core.units import STANDARD_GRAVITY_MPS2
+from sim_core.units import RHO_SL, STANDARD_GRAVITY_MPS2
 
 TWO_PI = 2.0 * math.pi
 

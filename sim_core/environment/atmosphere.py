@@ -22,20 +22,13 @@ import numpy as np
 
 from sim_core.dynamics.jit import kernel
 from sim_core.errors import AltitudeError
+from sim_core.units import A_SL, GAMMA, M0, P_SL, R_AIR, R_STAR, RHO_SL, STANDARD_GRAVITY_MPS2, T_SL
 
-# --- constants of U.S. Standard Atmosphere 1976, Table 2 -------------------------------------
-G0 = 9.80665  # m/s^2, and the geopotential metre's g0' (m^2 s^-2 m'^-1)
-R_STAR = 8.31432  # N m / (kmol K) * 1e-3 -> J/(mol K), the 1976 value (not CODATA)
-M0 = 28.9644e-3  # kg/mol, sea-level mean molecular weight
-R_AIR = R_STAR / M0  # J/(kg K), = 287.0531...
-GAMMA = 1.4  # ratio of specific heats
+# --- constants of U.S. Standard Atmosphere 1976, Table 2 (the sea-level ones in sim_core.units) --
+G0 = STANDARD_GRAVITY_MPS2  # m/s^2, and the geopotential metre's g0' (m^2 s^-2 m'^-1)
 R0_EARTH = 6_356_766.0  # m, effective Earth radius for geopotential height (eq. 18)
 SUTHERLAND_BETA = 1.458e-6  # kg/(s m K^1/2)
 SUTHERLAND_S = 110.4  # K
-T_SL = 288.15  # K
-P_SL = 101_325.0  # Pa
-RHO_SL = P_SL / (R_AIR * T_SL)  # 1.2250 kg/m^3
-A_SL = math.sqrt(GAMMA * R_AIR * T_SL)  # 340.294 m/s
 
 # Rayleigh pitot formula for gamma = 1.4: p02/p = K M^7 / (7 M^2 - 1)^2.5, K = 1.2^3.5 6^2.5
 RAYLEIGH_K = 1.2**3.5 * 6.0**2.5  # 166.9216

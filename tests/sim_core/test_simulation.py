@@ -75,7 +75,7 @@ def test_ground_impact_is_out_of_range() -> None:
 
 
 def test_signals_are_the_design_vocabulary() -> None:
-    """Oracle: design.md's signal table: every listed name is published, plus per-engine
+    """Oracle: the signal table of docs/signals.md: every listed name is published, plus per-engine
     throttle_i / thrust_i_n."""
     design = """t_s north_m east_m alt_msl_m alt_agl_m lat_deg lon_deg u_mps v_mps w_mps p_radps q_radps
     r_radps phi_rad theta_rad psi_rad tas_mps cas_mps eas_mps mach qbar_pa alpha_rad beta_rad gs_mps
@@ -116,7 +116,7 @@ def test_trim_signals_follow_the_trimmed_and_set_deflections() -> None:
 
 
 def test_pilot_inputs_move_the_surfaces_the_right_way() -> None:
-    """Oracle: the sign conventions of design.md: pull (stick_pitch > 0) = trailing edge up
+    """Oracle: the sign conventions of docs/signals.md (Etkin's surface signs): pull (stick_pitch > 0) = trailing edge up
     (negative elevator) and nose up; right stick = negative aileron, right roll; right pedal =
     negative rudder, nose right."""
     sim = Simulation("navion")

@@ -346,7 +346,7 @@ def _variant(tmp_path: Path, old: str, new: str) -> Path:
     ],  # fmt: skip
 )
 def test_strict_reading_names_file_and_key(tmp_path: Path, old: str, new: str, match: str) -> None:
-    """Oracle: design.md (validate at the boundaries; errors name the file and the key path)."""
+    """Oracle: docs/architecture.md (validate at the boundaries; errors name the file and the key path)."""
     path = _variant(tmp_path, old, new)
     with pytest.raises(XPlaneError, match=match) as info:
         load_catalogue_file(path, 10)
@@ -366,7 +366,7 @@ def test_a_missing_failure_mode_is_an_error(tmp_path: Path) -> None:
 
 
 def test_bad_toml_and_missing_file(tmp_path: Path) -> None:
-    """Oracle: design.md: a malformed file is an error naming it."""
+    """Oracle: docs/architecture.md: a malformed file is an error naming it."""
     bad = tmp_path / "bad.toml"
     bad.write_text("version = [")
     with pytest.raises(XPlaneError, match="not valid TOML"):

@@ -276,7 +276,7 @@ def test_bad_fields_are_codec_errors(build: object) -> None:
 
 
 def test_codec_error_is_an_xplane_error() -> None:
-    """Oracle: design.md: one exception root per package."""
+    """Oracle: docs/architecture.md: one exception root per package."""
     assert issubclass(CodecError, XPlaneError)
 
 
@@ -324,7 +324,7 @@ def test_decode_arguments() -> None:
 
 
 def test_decoder_counts_and_drops() -> None:
-    """Oracle: design.md: a malformed packet is logged and dropped, never fatal."""
+    """Oracle: docs/architecture.md: a malformed packet is logged and dropped, never fatal."""
     dec = Decoder("from_xplane")
     good = encode(RrefReply(values=((1, 1.0),)), version=11)
     assert dec.feed(good) == [RrefReply(values=((1, 1.0),))]

@@ -380,7 +380,7 @@ async def test_beacon_says_who_and_where(sim: Simulation, version: int) -> None:
 
 # ------------------------------------------------------------------------ garbage and liveness
 async def test_garbage_is_counted_and_ignored(sim: Simulation) -> None:
-    """Oracle: design.md (a malformed packet is logged and dropped, never fatal)."""
+    """Oracle: docs/architecture.md (a malformed packet is logged and dropped, never fatal)."""
     junk = [b"", b"RR", b"RREF\0" + b"\0" * 10, b"DREF\0" + b"\xff" * 509, b"XXXX\0abc", os.urandom(600), b"VEHX\0" + b"\0" * 44]
     async with running(sim) as fake, client() as c:
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:  # asyncio does not send empty datagrams
@@ -415,7 +415,7 @@ async def test_restart_forgets_subscriptions_and_pause_is_silent(sim: Simulation
 
 # --------------------------------------------------------------------------------- command line
 def test_cli_parses_and_exits_cleanly_on_sigterm() -> None:
-    """Oracle: the issue (``ftelab xplane-fake --version 12``, a separate process) and design.md
+    """Oracle: the issue (``ftelab xplane-fake --version 12``, a separate process) and docs/architecture.md
     (foreground, logs to stderr): it answers RREF with its version's header and exits 0 on SIGTERM."""
     from xplane import fake_cli
 

@@ -199,7 +199,7 @@ async def test_multicast_beacon_discovery(sim: Simulation) -> None:
 
 
 async def test_no_beacon_is_a_clear_error() -> None:
-    """Oracle: design.md (a clear error, never silence): no X-Plane on the beacon port."""
+    """Oracle: docs/architecture.md (a clear error, never silence): no X-Plane on the beacon port."""
     link = XPlaneLink(beacon_port=free_port())
     with pytest.raises(XPlaneError, match="no X-Plane beacon"):
         await link.start(timeout_s=0.3)
@@ -329,7 +329,7 @@ async def test_x_plane_closed_and_started_again(sim: Simulation, version: int) -
 
 
 async def test_garbage_to_both_sides_does_not_break_them(sim: Simulation) -> None:
-    """Oracle: design.md (a malformed packet is logged and dropped, never fatal): random bytes,
+    """Oracle: docs/architecture.md (a malformed packet is logged and dropped, never fatal): random bytes,
     truncated and mistyped datagrams sent to the fake and to the link are counted and ignored;
     values keep flowing."""
     rnd = [os.urandom(n) for n in (0, 1, 4, 5, 9, 413, 1500)] + [b"RREF\0" + b"\1" * 7, b"DREF\0" + b"x" * 20, b"BECN\0\2", b"VEHX\0" * 3]
