@@ -17,6 +17,7 @@ from sim_core.environment.weather import CloudLayer, WeatherSpec, weather_to_map
 from sim_core.environment.wind import SURFACE_REF_AGL_M, WindLayer, WindProfile
 from sim_core.failures.catalogue import catalogue as failure_catalogue
 from sim_core.signals import ENGINE_SIGNALS, SIGNALS
+from sim_core.units import P_SL
 from xplane import facts
 from xplane.catalogue import load_catalogue, load_catalogue_file
 from xplane.catalogue_schema import FAILURE_MODES
@@ -235,7 +236,7 @@ def _weather(**kw) -> dict:  # type: ignore[no-untyped-def]
         ),
         turbulence=TurbulenceSpec(intensity="moderate"),
         isa_dev_k=10.0,
-        qnh_pa=101325.0,
+        qnh_pa=P_SL,
         visibility_m=8046.72,  # 5 statute miles
         precipitation="light",
         clouds=(CloudLayer(base_m=600.0, tops_m=1200.0, cover="broken"),),
@@ -276,7 +277,7 @@ def test_weather_xp12_region() -> None:
     assert w[p + "wind_speed_msc[1]"] == pytest.approx(15.0) and w[p + "wind_speed_msc[0]"] == pytest.approx(10.0 * KT)
     assert w[p + "wind_altitude_msl_m[12]"] == pytest.approx(1500.0 + 11 * 1000.0)
     assert w[p + "visibility_reported_sm"] == pytest.approx(5.0)
-    assert w[p + "sealevel_pressure_pas"] == 101325.0 and w[p + "sealevel_temperature_c"] == pytest.approx(25.0)
+    assert w[p + "sealevel_pressure_pas"] == P_SL and w[p + "sealevel_temperature_c"] == pytest.approx(25.0)
     assert w[p + "turbulence[7]"] == pytest.approx(5.0) and w[p + "cloud_coverage_percent[0]"] == 0.75
     assert not any("thunderstorm" in k for k in w)
     with pytest.raises(XPlaneError, match="X-Plane 12 cannot set a thunderstorm level"):
