@@ -40,7 +40,8 @@ def _hello(role: str, client: str, token: str | None) -> dict[str, Any]:
 
 def _raise_for(reply: dict[str, Any]) -> dict[str, Any]:
     if reply.get("ok"):
-        return reply.get("result", {})
+        result = reply.get("result")
+        return result if isinstance(result, dict) else {}
     err = reply.get("error", {})
     raise CommandError(err.get("code", "error"), err.get("message", "command refused"))
 
@@ -295,10 +296,6 @@ class AsyncClient:
             msg["signals"] = signals
         self._send(msg)
         return await asyncio.wait_for(self._subscribed, 10.0)
-
-    @property
-    def latest_frame(self) -> dict[str, Any] | None:
-        return self._frame
 
     async def next_frame(self) -> dict[str, Any]:
         """The newest frame not yet seen (frames in between are skipped)."""

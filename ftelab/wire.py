@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,6 +30,9 @@ MAX_CLIENT_MESSAGE = 64 * 1024
 """Largest message a client may send (bytes, after the length prefix)."""
 MAX_DAEMON_MESSAGE = 4 * 1024 * 1024
 """Largest message the daemon sends (the catalogue is the biggest)."""
+
+Message = dict[str, Any]
+"""A decoded message: a msgpack map whose fields (docs/protocol.md) a receiver checks before use."""
 
 ROLES = ("observer", "instructor")
 CLIENT_TYPES = ("hello", "subscribe", "command", "ping", "bye")
@@ -69,18 +73,17 @@ class ProtocolViolation(Exception):
         self.message = message
 
 
-def _default(obj: Any) -> Any:
+def _default(obj: object) -> object:
     # numpy scalars and arrays reach the encoder from the engine; send plain numbers and lists
-    if hasattr(obj, "tolist"):
-        return obj.tolist()
-    if hasattr(obj, "item"):
-        return obj.item()
+    tolist = getattr(obj, "tolist", None)
+    if callable(tolist):
+        return tolist()
     raise TypeError(f"cannot encode {type(obj).__name__}")
 
 
-def encode(message: dict[str, Any]) -> bytes:
+def encode(message: Mapping[str, object]) -> bytes:
     """One framed message."""
-    body = msgpack.packb(message, use_bin_type=True, default=_default)
+    body: bytes = msgpack.packb(message, use_bin_type=True, default=_default)
     return HEADER.pack(len(body)) + body
 
 
@@ -96,8 +99,8 @@ class Decoder:
     def buffered(self) -> int:
         return len(self._buf)
 
-    def feed(self, data: bytes) -> list[dict[str, Any] | WireError]:
-        out: list[dict[str, Any] | WireError] = []
+    def feed(self, data: bytes) -> list[Message | WireError]:
+        out: list[Message | WireError] = []
         self._buf += data
         while True:
             if self._skip:
@@ -121,7 +124,7 @@ class Decoder:
             out.append(_unpack(body))
 
 
-def _unpack(body: bytes) -> dict[str, Any] | WireError:
+def _unpack(body: bytes) -> Message | WireError:
     try:
         obj = msgpack.unpackb(body, raw=False, strict_map_key=True)
     except Exception as exc:  # msgpack raises several types for garbage: all are "not msgpack"
@@ -133,7 +136,7 @@ def _unpack(body: bytes) -> dict[str, Any] | WireError:
     return obj
 
 
-def check_client_message(msg: dict[str, Any]) -> dict[str, Any]:
+def check_client_message(msg: Message) -> Message:
     """Validate a decoded client message; raises :class:`ProtocolViolation`.  Returns it."""
     kind = msg["type"]
     if kind not in CLIENT_TYPES:
@@ -168,9 +171,9 @@ def check_client_message(msg: dict[str, Any]) -> dict[str, Any]:
     return msg
 
 
-def ok_reply(command_id: int, result: dict[str, Any] | None = None) -> dict[str, Any]:
+def ok_reply(command_id: int, result: Mapping[str, object] | None = None) -> dict[str, object]:
     return {"type": "reply", "id": command_id, "ok": True, "result": result or {}}
 
 
-def error_reply(command_id: int | None, code: str, message: str) -> dict[str, Any]:
+def error_reply(command_id: int | None, code: str, message: str) -> dict[str, object]:
     return {"type": "reply", "id": command_id, "ok": False, "error": {"code": code, "message": message}}

@@ -10,23 +10,34 @@ import signal
 import socket
 import struct
 import time
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Protocol
+
+import numpy as np
 
 from ftelab import __version__, wire
-from ftelab.daemon import commands
-from ftelab.daemon.controls import ControlInputs
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon import commands, dispatch
+from ftelab.daemon.capabilities import EventSource, Limited, Linked, Source, Stepping, WireMap
+from ftelab.daemon.clock import STOPPED, Clock
+from ftelab.daemon.context import Desk
+from ftelab.daemon.controls import INPUTS, Pilot
+from ftelab.daemon.events import Alarm, AlarmBoard, Event, EventLog
 from ftelab.daemon.pacing import Pacer
-from ftelab.daemon.recorder import DaemonRecorder
+from ftelab.daemon.recorder import Recordings
 from ftelab.daemon.session import Session
-from ftelab.daemon.sources import SourceStopped, StateSource
+from ftelab.daemon.snapshots import SnapshotStore
+from ftelab.daemon.sources import SourceStopped
 from ftelab.paths import ensure_private_dir
 from sim_core.errors import SimError
 from sim_core.units import DEG_PER_RAD, MPS_PER_KT
 
+if TYPE_CHECKING:
+    from ftelab.inputs.joystick import JoystickInput
+
 log = logging.getLogger(__name__)
 
-MAX_EVENTS = 2000
 MAX_STEPS_PER_SLICE = 2400  # as-fast-as-possible mode: physics steps between yields to the event loop
 
 
@@ -34,41 +45,52 @@ class StartupError(Exception):
     """The daemon cannot start (socket owned by another daemon, bad directory, ...)."""
 
 
+class Peer(cap.Linked, cap.Closing, Protocol):
+    """Something started with the daemon and closed with it (the X-Plane visual stream)."""
+
+
 class Daemon:
+    """The executive: it owns the source and the daemon's services and wires them in one place."""
+
     def __init__(
         self,
-        source: StateSource,
+        source: Source,
         *,
         socket_path: Path,
         frame_hz: float = 30.0,
         tcp_port: int | None = None,
         tcp_token: str | None = None,
         record_dir: Path | None = None,
-        joystick: Any = None,
+        joystick: JoystickInput | None = None,
     ) -> None:
         self.source = source
         self.socket_path = Path(socket_path)
         self.frame_hz = frame_hz
         self.tcp_port = tcp_port
         self.tcp_token = tcp_token or (secrets.token_urlsafe(24) if tcp_port is not None else None)
-        self.record_dir = Path(record_dir) if record_dir else Path.cwd() / "recordings"
         self.joystick = joystick
-        self.pacer = Pacer(source.dt)
-        self.controls = ControlInputs()
-        self.control_sources: dict[str, str] = {}
-        self.snapshots: dict[str, Any] = {}
-        self.recorder: DaemonRecorder | None = None
+        self.capabilities = cap.capabilities_of(source)
+        self._produce = _producer(source)
+        self._event_source = source if isinstance(source, EventSource) else None
+        self._limited = source if isinstance(source, Limited) else None
         self.sessions: set[Session] = set()
-        self.events: list[dict[str, Any]] = []
-        self.alarms: dict[str, dict[str, Any]] = {}
+        self.pacer = Pacer(source.dt)
+        self.events = EventLog(now_s=source.time_s, deliver=self._deliver_event)
+        self.alarms = AlarmBoard(self.events, now_s=source.time_s, deliver=self._deliver_alarm)
+        self.clock = Clock(self.pacer, self.alarms, wall_s=self._wall_s, advance=self._advance, publish=self._request_frames)
+        self.pilot = Pilot(cap.CONTROLS.of(source))
+        self.snapshots = SnapshotStore()
+        self.recording = Recordings(source, self.events, record_dir=Path(record_dir) if record_dir else Path.cwd() / "recordings")
+        self.desk: Desk[Source] = Desk(
+            source, self.clock, self.events, self.alarms, self.pilot, self.snapshots, self.recording, self, self.request_stop
+        )
         self.stopped_reason: str | None = None
         self.seq = 0
         self._stop = asyncio.Event()
         self._servers: list[asyncio.base_events.Server] = []
         self._loop: asyncio.AbstractEventLoop | None = None
-        self._tasks: set[asyncio.Task[Any]] = set()
         self.started_wall = time.time()
-        self.peers: list[Any] = []
+        self.peers: list[Peer] = []
         """Things started with the daemon and closed with it (the X-Plane visual stream)."""
 
     # ================================================================ lifecycle
@@ -101,11 +123,11 @@ class Daemon:
         if self.tcp_port is not None:
             self._servers.append(await asyncio.start_server(self._accept_tcp, host="127.0.0.1", port=self.tcp_port))
             token_file = self.socket_path.parent / "tcp-token"
-            token_file.write_text(self.tcp_token + "\n")  # type: ignore[operator]
+            token_file.write_text(f"{self.tcp_token}\n")
             os.chmod(token_file, 0o600)
         for sig in (signal.SIGTERM, signal.SIGINT):
             self._loop.add_signal_handler(sig, self.request_stop, f"signal {signal.Signals(sig).name}")
-        self.emit_event("lifecycle", f"daemon started ({self.source.kind} source, {self.describe_source()})")
+        self.events.emit("lifecycle", f"daemon started ({self.source.kind} source, {self.describe_source()})")
         physics = asyncio.create_task(self._physics_loop())
         await self._stop.wait()
         physics.cancel()
@@ -122,15 +144,14 @@ class Daemon:
 
     async def _shutdown(self) -> None:
         reason = self.stopped_reason or "shutdown"
-        if self.recorder is not None:
-            self.stop_recording()
-        for peer in [*self.peers, self.source]:
-            close = getattr(peer, "close", None)
-            if close is not None:
-                try:
-                    await asyncio.wait_for(close(), 2.0)
-                except Exception:  # noqa: BLE001 - stopping must finish whatever a peer does
-                    log.exception("closing %s", type(peer).__name__)
+        if self.recording.active is not None:
+            self.recording.stop()
+        closing: list[cap.Closing] = [*self.peers, *([self.source] if isinstance(self.source, cap.Closing) else [])]
+        for peer in closing:
+            try:
+                await asyncio.wait_for(peer.close(), 2.0)
+            except Exception:  # noqa: BLE001 - stopping must finish whatever a peer does
+                log.exception("closing %s", type(peer).__name__)
         for s in list(self.sessions):
             s.close(f"daemon stopping ({reason})")
         await asyncio.sleep(0.05)
@@ -148,8 +169,11 @@ class Daemon:
 
     def describe_source(self) -> str:
         d = self.source.describe()
-        name = d.get("profile", {}).get("name") or d.get("recording", {}).get("path", "")
-        return f"{name}, dt {self.source.dt:.6g} s"
+        profile, recording = d.get("profile"), d.get("recording")
+        name = (profile.get("name") if isinstance(profile, dict) else None) or (
+            recording.get("path") if isinstance(recording, dict) else None
+        )
+        return f"{name or ''}, dt {self.source.dt:.6g} s"
 
     # ================================================================ connections
     async def _accept_unix(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
@@ -182,7 +206,7 @@ class Daemon:
                 w.cancel()
             self.sessions.discard(session)
             if session.greeted:
-                self.emit_event("client", f"{session.label} disconnected", client=session.label, dropped_frames=session.frames_dropped)
+                self.events.emit("client", f"{session.label} disconnected", client=session.label, dropped_frames=session.frames_dropped)
 
     # ================================================================ the loop
     async def _physics_loop(self) -> None:
@@ -213,37 +237,39 @@ class Daemon:
             self._tick_housekeeping(now)
 
     def _advance(self, n: int) -> None:
+        rec = self.recording.active
         try:
-            rows = self.source.advance(n)
+            rows = self._produce(n)
         except SourceStopped as exc:
-            if self.recorder is not None and exc.rows.size:
-                self.recorder.add(exc.rows)
+            if rec is not None and exc.rows.size:
+                rec.add(exc.rows)
             self.pacer.running = False
-            self.raise_alarm("sim_stopped", "critical", str(exc))
-            self.emit_event("sim", f"simulation stopped: {exc}")
+            self.alarms.raise_alarm(STOPPED, "critical", str(exc))
+            self.events.emit("sim", f"simulation stopped: {exc}")
             self._request_frames()
             return
         self.pacer.done(n)
-        if self.recorder is not None:
-            self.recorder.add(rows)
+        if rec is not None:
+            rec.add(rows)
         self.publish_source_events()
 
     def publish_source_events(self) -> None:
         """Failure activations/clearings and weather changes from the source, as events stamped
         with the simulation time they happened at."""
-        pop = getattr(self.source, "pop_events", None)
-        if pop is None:
+        if self._event_source is None:
             return
-        for ev in pop():
-            kind = "failure" if ev["kind"].startswith("failure") else ev["kind"]
+        for ev in self._event_source.pop_events():
+            what = str(ev.get("kind", ""))
+            t = ev.get("t_s")
             data = {k: v for k, v in ev.items() if k not in ("kind", "t_s", "text")}
-            self.emit_event(kind, ev["text"], t_s=ev["t_s"], what=ev["kind"], **data)
-            if ev["kind"] == "failure_active":
+            kind = "failure" if what.startswith("failure") else what
+            self.events.emit(kind, str(ev.get("text", what)), t_s=float(t) if isinstance(t, (int, float)) else None, what=what, **data)
+            if what == "failure_active":
                 self._request_frames()
 
     def _tick_housekeeping(self, now: float) -> None:
-        if self.recorder is not None:
-            self.recorder.maybe_write()
+        if self.recording.active is not None:
+            self.recording.active.maybe_write()
         self._publish(now)
         self._check_pacing_alarm()
         if now - self._limits_checked > 0.1:
@@ -254,10 +280,9 @@ class Daemon:
 
     def _check_limits(self) -> None:
         """Alarms while the aircraft is beyond its profile's Vne, Mmo or stall angle."""
-        limits = getattr(self.source, "limits", None)
-        if limits is None:
+        if self._limited is None:
             return
-        lim = limits()
+        lim = self._limited.limits()
         s = dict(zip(self.source.signal_names, self.source.current().tolist()))
         checks = (
             (
@@ -274,32 +299,15 @@ class Daemon:
             ),
         )
         for alarm_id, exceeded, message in checks:
-            if exceeded and alarm_id not in self.alarms:
-                self.raise_alarm(alarm_id, "warning", message)
-                self.emit_event("limit", message)
-            elif not exceeded and alarm_id in self.alarms:
-                self.clear_alarm(alarm_id)
+            if exceeded and alarm_id not in self.alarms.alarms:
+                self.alarms.raise_alarm(alarm_id, "warning", message)
+                self.events.emit("limit", message)
+            elif not exceeded and alarm_id in self.alarms.alarms:
+                self.alarms.clear_alarm(alarm_id)
 
     def _poll_inputs(self) -> None:
-        if self.joystick is None:
-            return
-        changed = self.joystick.poll(self)
-        if changed:
-            self.apply_controls()
-
-    def apply_controls(self) -> None:
-        """Push the effective pilot inputs into the source (engine only)."""
-        values, self.control_sources = self.controls.effective()
-        sim = getattr(self.source, "sim", None)
-        if sim is None:
-            return
-        pilot = {k: values[k] for k in ("stick_pitch", "stick_roll", "pedal") if k in values}
-        if pilot:
-            sim.set_pilot(**{k: float(v) for k, v in pilot.items()})  # type: ignore[arg-type]
-        if "throttle" in values:
-            thr = values["throttle"]
-            sim.set_throttle(thr if isinstance(thr, list) and len(thr) > 1 else (thr[0] if isinstance(thr, list) else thr))
-        self.source.refresh()  # type: ignore[attr-defined]
+        if self.joystick is not None and self.joystick.poll(self.desk):
+            self.pilot.apply()
 
     _overruns_seen = 0
     _pacing_alarm_since = 0.0
@@ -309,15 +317,31 @@ class Daemon:
         if o > self._overruns_seen:
             self._overruns_seen = o
             self._pacing_alarm_since = time.monotonic()
-            if "pacing" not in self.alarms:
-                self.raise_alarm("pacing", "warning", f"frame overrun: the loop fell behind wall time ({o} so far)")
-        elif "pacing" in self.alarms and time.monotonic() - self._pacing_alarm_since > 5.0:
-            self.clear_alarm("pacing")
+            if "pacing" not in self.alarms.alarms:
+                self.alarms.raise_alarm("pacing", "warning", f"frame overrun: the loop fell behind wall time ({o} so far)")
+        elif "pacing" in self.alarms.alarms and time.monotonic() - self._pacing_alarm_since > 5.0:
+            self.alarms.clear_alarm("pacing")
 
     # ================================================================ publishing
     def _request_frames(self) -> None:
         for s in self.sessions:
             s.next_frame_at = 0.0
+
+    def _wall_s(self) -> float:
+        """The event loop's clock (0 before the loop runs; the loop anchors the pacing when it starts)."""
+        return self._loop.time() if self._loop is not None else 0.0
+
+    def _deliver_event(self, event: Event) -> None:
+        for s in self.sessions:
+            if s.want_events:
+                s.send(event)
+        if self.recording.active is not None:
+            self.recording.active.event(event)
+
+    def _deliver_alarm(self, alarm: Alarm) -> None:
+        for s in self.sessions:
+            if s.want_alarms:
+                s.send(alarm)
 
     def _publish(self, now: float) -> None:
         due = [s for s in self.sessions if s.greeted and s.frames_hz > 0.0 and now >= s.next_frame_at]
@@ -334,40 +358,33 @@ class Daemon:
             frame["signals"] = values if s.signals is None else {k: values[k] for k in s.signals}
             s.offer_frame(frame)
 
-    def _frame_header(self) -> dict[str, Any]:
-        rec = self.recorder
+    def _frame_header(self) -> WireMap:
+        failures = cap.FAILURES.of(self.source)
         return {
             "type": "frame",
             "seq": self.seq,
             "t_s": self.source.time_s(),
             "wall_s": time.time(),
-            "state": self.run_state(),
-            "time_scale": "max" if self.pacer.max_mode else self.pacer.scale,
+            "state": self.clock.state(),
+            "time_scale": self.clock.time_scale(),
             "source": self.source.kind,
             "pacing": self.pacer.summary(),
-            "recording": {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0},
-            "controls_source": dict(self.control_sources) or self.controls.effective()[1],
-            "alarms": len(self.alarms),
-            "failures": self.source.active_failures() if "failures" in self.source.capabilities else [],
+            "recording": self.recording.summary(),
+            "controls_source": dict(self.pilot.sources),
+            "alarms": len(self.alarms.alarms),
+            "failures": failures.active_failures() if failures is not None else [],
             "link": self.link_summary(),
         }
 
-    def link_summary(self) -> dict[str, Any] | None:
+    def link_summary(self) -> WireMap | None:
         """The X-Plane link's health (version, rate, packet loss, last packet age), if there is one."""
-        link = getattr(self.source, "link", None)
-        if link is None and self.peers:
-            return self.peers[0].stats()
-        return link.stats() if link is not None else None
-
-    def run_state(self) -> str:
-        if "sim_stopped" in self.alarms:
-            return "stopped"
-        return "running" if self.pacer.running else "frozen"
+        linked: Linked | None = self.source if isinstance(self.source, Linked) else (self.peers[0] if self.peers else None)
+        return linked.link_stats() if linked is not None else None
 
     # ================================================================ commands
-    def execute(self, session: Session, name: str, args: dict[str, Any], command_id: int) -> dict[str, Any]:
+    def execute(self, session: Session, name: str, args: Mapping[str, object], command_id: int) -> WireMap:
         try:
-            result = commands.run(self, name, args, session.role)
+            result = dispatch.run(commands.REGISTRY, self.desk, name, args, session.role)
         except commands.CommandError as exc:
             return wire.error_reply(command_id, exc.code, exc.message)
         except SimError as exc:
@@ -375,104 +392,24 @@ class Daemon:
         except Exception as exc:  # noqa: BLE001 - a bug must not take the daemon down
             log.exception("command %s failed", name)
             return wire.error_reply(command_id, wire.INTERNAL, f"internal error in {name}: {type(exc).__name__}: {exc}")
-        spec = commands.REGISTRY[name]
-        if spec.role == "instructor" and not args.get("preview"):  # a preview changes nothing
-            self.emit_event("command", f"{name}{_args_text(args)} applied ({session.label})", command=name, args=args, client=session.label)
+        if commands.REGISTRY[name].role == "instructor" and not args.get("preview"):  # a preview changes nothing
+            self.events.emit(
+                "command", f"{name}{_args_text(args)} applied ({session.label})", command=name, args=dict(args), client=session.label
+            )
             self.publish_source_events()
             self._request_frames()
         return wire.ok_reply(command_id, result)
 
-    def discontinuity(self) -> None:
-        """The state jumped (reset, trim, recall, seek): re-anchor pacing, publish at once."""
-        if self._loop is not None:
-            self.pacer.anchor(self._loop.time())
-        self._request_frames()
-
-    # ================================================================ events and alarms
-    def emit_event(self, kind: str, message: str, *, t_s: float | None = None, **data: Any) -> dict[str, Any]:
-        t = self.source.time_s() if t_s is None else t_s
-        event = {"type": "event", "t_s": t, "wall_s": time.time(), "kind": kind, "message": message, "data": data}
-        self.events.append(event)
-        del self.events[:-MAX_EVENTS]
-        for s in self.sessions:
-            if s.want_events:
-                s.send(event)
-        if self.recorder is not None:
-            self.recorder.event(event)
-        log.log(logging.DEBUG if kind == "client" else logging.INFO, "event: %s", message)
-        return event
-
-    def raise_alarm(self, alarm_id: str, severity: str, message: str) -> None:
-        alarm = {
-            "type": "alarm",
-            "id": alarm_id,
-            "severity": severity,
-            "message": message,
-            "active": True,
-            "t_s": self.source.time_s(),
-            "wall_s": time.time(),
-        }
-        self.alarms[alarm_id] = alarm
-        for s in self.sessions:
-            if s.want_alarms:
-                s.send(alarm)
-        self.emit_event("alarm", f"alarm {alarm_id}: {message}", alarm=alarm_id, severity=severity)
-
-    def clear_alarm(self, alarm_id: str) -> None:
-        alarm = self.alarms.pop(alarm_id, None)
-        if alarm is None:
-            return
-        cleared = dict(alarm, active=False, t_s=self.source.time_s(), wall_s=time.time())
-        for s in self.sessions:
-            if s.want_alarms:
-                s.send(cleared)
-        self.emit_event("alarm", f"alarm {alarm_id} cleared", alarm=alarm_id)
-
-    def active_alarms(self) -> list[dict[str, Any]]:
-        return list(self.alarms.values())
-
-    # ================================================================ recording
-    def start_recording(self, path: Path | None, rate_hz: float | None) -> dict[str, Any]:
-        if self.recorder is not None:
-            raise commands.CommandError(wire.UNAVAILABLE, f"already recording to {self.recorder.path}")
-        every = 1 if not rate_hz else max(1, round(1.0 / (rate_hz * self.source.dt)))
-        if path is None:
-            stamp = time.strftime("%Y%m%d-%H%M%S")
-            name = self.source.describe().get("profile", {}).get("name", self.source.kind)
-            path = self.record_dir / f"{name}-{stamp}.csv"
-        meta = {
-            "command": "ftelab daemon",
-            "catalogue": self.source.describe(),
-            "dt_s": self.source.dt,
-            "rate_hz": 1.0 / (every * self.source.dt),
-            "t_start_s": self.source.time_s(),
-        }
-        try:
-            self.recorder = DaemonRecorder(path, self.source.signal_names, every=every, meta=meta)
-        except OSError as exc:
-            raise commands.CommandError(wire.BAD_ARGS, f"cannot record to {path}: {exc}") from None
-        self.recorder.add(self.source.current()[None, :])
-        self.emit_event("recording", f"recording started: {path}", path=str(path))
-        return {"path": str(path), "rate_hz": 1.0 / (every * self.source.dt)}
-
-    def stop_recording(self) -> dict[str, Any]:
-        if self.recorder is None:
-            raise commands.CommandError(wire.UNAVAILABLE, "not recording")
-        rec = self.recorder
-        self.emit_event("recording", f"recording stopped: {rec.path}", path=str(rec.path))
-        self.recorder = None
-        return rec.close(t_end_s=self.source.time_s())
-
     # ================================================================ descriptions
-    def catalogue(self) -> dict[str, Any]:
+    def catalogue(self) -> WireMap:
         cat = self.source.describe()
         cat["commands"] = commands.catalogue_entries()
-        cat["capabilities"] = sorted(self.source.capabilities)
-        cat["controls"] = ["stick_pitch", "stick_roll", "pedal", "throttle"]
+        cat["capabilities"] = sorted(self.capabilities)
+        cat["controls"] = list(INPUTS)
         cat["daemon"] = {"version": __version__, "protocol": wire.PROTOCOL_VERSION, "frame_hz": self.frame_hz, "roles": list(wire.ROLES)}
         return cat
 
-    def welcome(self, session: Session) -> dict[str, Any]:
+    def welcome(self, session: Session) -> WireMap:
         return {
             "type": "welcome",
             "protocol": wire.PROTOCOL_VERSION,
@@ -481,16 +418,16 @@ class Daemon:
             "catalogue": self.catalogue(),
         }
 
-    def status(self) -> dict[str, Any]:
-        rec = self.recorder
+    def status(self) -> WireMap:
+        loading, failures, weather = cap.LOADING.of(self.source), cap.FAILURES.of(self.source), cap.WEATHER.of(self.source)
         return {
-            "state": self.run_state(),
+            "state": self.clock.state(),
             "t_s": self.source.time_s(),
-            "time_scale": "max" if self.pacer.max_mode else self.pacer.scale,
+            "time_scale": self.clock.time_scale(),
             "source": self.source.kind,
             "description": self.describe_source(),
             "pacing": self.pacer.summary(),
-            "recording": {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0},
+            "recording": self.recording.summary(),
             "clients": [
                 {
                     "name": s.label,
@@ -502,18 +439,27 @@ class Daemon:
                 for s in self.sessions
                 if s.greeted
             ],
-            "alarms": self.active_alarms(),
-            "snapshots": sorted(self.snapshots),
-            "controls_source": self.controls.effective()[1],
+            "alarms": self.alarms.active(),
+            "snapshots": self.snapshots.names(),
+            "controls_source": self.pilot.inputs.effective()[1],
             "uptime_s": time.time() - self.started_wall,
-            "loading": self.source.loading_state() if "loading" in self.source.capabilities else None,
-            "failures": self.source.failure_listing() if "failures" in self.source.capabilities else None,
-            "weather": self.source.weather_state() if "weather" in self.source.capabilities else None,
+            "loading": loading.loading_state() if loading is not None else None,
+            "failures": failures.failure_listing() if failures is not None else None,
+            "weather": weather.weather_state() if weather is not None else None,
             "link": self.link_summary(),
         }
 
 
-def _args_text(args: dict[str, Any], limit: int = 120) -> str:
+def _producer(source: Source) -> Callable[[int], np.ndarray]:
+    """What the loop calls to get ``n`` steps' rows: a stepping source advances ``n`` steps, a
+    source on its own clock gives what arrived since the last poll."""
+    if isinstance(source, Stepping):
+        return source.advance
+    live = source
+    return lambda n: live.poll()
+
+
+def _args_text(args: Mapping[str, object], limit: int = 120) -> str:
     """`` shape=doublet, amplitude=0.0349`` for an event message (numbers to 4 significant digits)."""
     if not args:
         return ""

@@ -7,12 +7,17 @@ import asyncio
 import logging
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    from ftelab.daemon.capabilities import Source
+    from ftelab.daemon.visual import VisualStream
+    from ftelab.daemon.xplane_source import XPlaneSource
 
 log = logging.getLogger("ftelab.daemon")
 
 
-def add_parser(sub: Any) -> None:
+def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
     p = sub.add_parser(
         "daemon",
         help="run the simulation daemon (real-time loop, socket for consoles and ftelab ctl)",
@@ -63,7 +68,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
         raise SimError(f"--time-scale must be within 0.01..1000, got {scale:g}")
     if not 0.1 <= args.frame_rate <= 1000.0:
         raise SimError(f"--frame-rate must be within 0.1..1000 Hz, got {args.frame_rate:g}")
-    version: Any = args.xplane_version if args.xplane_version == "auto" else int(args.xplane_version)
+    version: int | Literal["auto"] = "auto" if args.xplane_version == "auto" else int(args.xplane_version)
     port = args.port if args.port is not None else (49000 if args.host else None)
     if args.source == "xplane" and (args.replay or args.visual or args.scenario or args.profile != "f16"):
         raise SimError("--source xplane flies X-Plane's aircraft: it does not combine with a PROFILE, --replay, --visual or --scenario")
@@ -71,11 +76,13 @@ def cmd_daemon(args: argparse.Namespace) -> int:
         raise SimError("--visual xplane streams our own equations: it does not combine with --replay")
     if args.source != "xplane" and not args.visual and (args.host or args.port is not None or args.xplane_version != "auto"):
         raise SimError("--host, --port and --xplane-version need --source xplane or --visual xplane")
-    visual = None
+    visual: VisualStream | None = None
+    xplane: XPlaneSource | None = None
+    source: Source
     if args.source == "xplane":
         from ftelab.daemon.xplane_source import XPlaneSource
 
-        source: Any = XPlaneSource(host=args.host, port=port, version=version)
+        source = xplane = XPlaneSource(host=args.host, port=port, version=version)
     elif args.replay:
         source = ReplaySource(Path(args.replay))
     else:
@@ -115,25 +122,25 @@ def cmd_daemon(args: argparse.Namespace) -> int:
         from xplane.errors import XPlaneError
 
         try:
-            if args.source == "xplane":
+            if xplane is not None:
                 print(
                     f"ftelab daemon: looking for X-Plane{f' at {args.host}:{port}' if args.host else ' (beacon)'} ...",
                     file=sys.stderr,
                     flush=True,
                 )
-                await source.start(timeout_s=args.xplane_timeout)
-                source.attach(daemon)
+                await xplane.start(timeout_s=args.xplane_timeout)
+                xplane.attach(daemon.alarms)
             if visual is not None:
                 await visual.start(daemon, timeout_s=args.xplane_timeout)
                 daemon.peers.append(visual)
         except (XPlaneError, OSError) as exc:
             print(f"ftelab: error: X-Plane: {exc}", file=sys.stderr)
-            for peer in (source, visual):
-                if peer is not None and hasattr(peer, "link"):
+            for peer in (xplane, visual):
+                if peer is not None:
                     await peer.link.close()
             return 1
         if args.record:
-            daemon.start_recording(None, None)
+            daemon.recording.start(None, None)
         log.info(
             "serving %s on %s (%s, frames %g Hz%s)",
             daemon.describe_source(),

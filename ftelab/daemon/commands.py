@@ -1,174 +1,258 @@
-"""The daemon's commands: one registry of names, argument schemas, roles and handlers.
+"""The daemon's commands: one registry of names, argument schemas, roles and capabilities.
 
-Every command is declared with :func:`command`; the catalogue lists them (with their argument
-schemas, so a console can build its forms), the session layer validates arguments against the
-schema before the handler runs, and a handler either returns a result or raises
-:class:`CommandError`, having changed nothing.  Later features (failures, weather) add their
-commands here the same way; nothing else changes.
+Every command is declared here, once: the catalogue lists them (with their argument schemas, so a
+console can build its forms), ``ftelab ctl`` builds its command line from them, the daemon
+validates a command's arguments against its schema and refuses it (``unavailable``) when the
+source lacks the capability it needs, before its handler runs.  The handlers are bound to these
+specs in :mod:`ftelab.daemon.handlers` (a command without a handler is a test failure); a handler
+either returns a result or raises :class:`CommandError` having changed nothing.
+
+This module imports nothing heavy: ``ftelab ctl`` imports it to build its parser in milliseconds.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable
 
-from ftelab import wire
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon.schema import Arg, CommandError, Registry
 
-if TYPE_CHECKING:
-    from ftelab.daemon.app import Daemon
+__all__ = ["REGISTRY", "CommandError", "catalogue_entries"]
+
+REGISTRY = Registry()
+
+# The vocabulary of the engine's test inputs and failure triggers (sim_core.scenario.CONTROLS,
+# SHAPES; sim_core.failures.catalogue.CROSSING_SIGNALS), here as data so that this module does not
+# import the engine; tests/ftelab/test_commands.py checks they are the engine's.
+INPUT_CONTROLS = ("elevator", "aileron", "rudder", "flap", "throttle", "stick_pitch", "stick_roll", "pedal")
+INPUT_SHAPES = ("step", "pulse", "doublet", "3211", "ramp")
+CROSSING_SIGNALS = ("alt_msl_m", "alt_agl_m", "cas_mps", "tas_mps", "alpha_rad", "t_s")
+
+# ---------------------------------------------------------------- observation
+STATUS = REGISTRY.command(
+    "status",
+    "run state, time, pacing, recording, clients, alarms, snapshots, loading (payload per station, fuel per tank, mass, CG)",
+    role="observer",
+    needs=cap.ANY_SOURCE,
+)
+CATALOGUE = REGISTRY.command(
+    "catalogue",
+    "profile, stations, tanks, engines, surfaces, limits, signals with units, commands, failures",
+    role="observer",
+    needs=cap.ANY_SOURCE,
+)
+EVENTS = REGISTRY.command(
+    "events",
+    "the most recent events (newest last)",
+    Arg("count", "integer", "how many", lo=1, hi=2000, default=100, ctl_default=20),
+    role="observer",
+    needs=cap.ANY_SOURCE,
+)
+
+# ---------------------------------------------------------------- run control
+FREEZE = REGISTRY.command("freeze", "stop the clock (frames keep coming)", needs=cap.STEP)
+RUN = REGISTRY.command("run", "restart the clock", needs=cap.STEP)
+STEP = REGISTRY.command(
+    "step",
+    "advance N physics steps while frozen",
+    Arg("n", "integer", "number of steps", required=True, lo=1, hi=1_000_000, positional=True),
+    needs=cap.STEP,
+)
+TIME_SCALE = REGISTRY.command(
+    "time_scale",
+    "simulated seconds per wall second (1 = real time), or as fast as possible",
+    Arg("scale", "number", "time scale", lo=0.01, hi=1000.0, positional=True),
+    Arg("max", "bool", "as fast as possible"),
+    needs=cap.STEP,
+)
+SHUTDOWN = REGISTRY.command("shutdown", "stop the daemon (flushes the recording, tells the clients)", needs=cap.ANY_SOURCE)
+
+# ---------------------------------------------------------------- state changes
+TAS = Arg("tas_mps", "number", "true airspeed", lo=1.0, hi=1500.0, unit="m/s")
+ALT = Arg("alt_m", "number", "altitude", lo=-400.0, hi=80000.0, unit="m")
+RESET = REGISTRY.command("reset", "back to the scenario's initial condition", needs=cap.RESET)
+TRIM = REGISTRY.command(
+    "trim",
+    "trim now (at the current airspeed, altitude, position and heading unless given)",
+    TAS,
+    ALT,
+    Arg("gamma_rad", "number", "flight-path angle", lo=-1.5, hi=1.5, unit="rad", default=0.0),
+    Arg("turn_rate_radps", "number", "coordinated turn rate", lo=-1.0, hi=1.0, unit="rad/s"),
+    Arg("bank_rad", "number", "coordinated turn bank", lo=-1.5, hi=1.5, unit="rad"),
+    needs=cap.TRIM,
+)
+REPOSITION = REGISTRY.command(
+    "reposition",
+    "move the aircraft (altitude, speed, heading) and trim it there, wings level",
+    ALT,
+    TAS,
+    Arg("heading_rad", "number", "true heading", lo=-2 * math.pi, hi=4 * math.pi, unit="rad"),
+    Arg("north_m", "number", "north position", unit="m"),
+    Arg("east_m", "number", "east position", unit="m"),
+    needs=cap.REPOSITION,
+)
+SNAPSHOT_NAME = Arg("name", "string", "snapshot name", required=True, positional=True)
+SNAPSHOT_SAVE = REGISTRY.command(
+    "snapshot_save", "save the full state under a name", SNAPSHOT_NAME, needs=cap.SNAPSHOT, ctl=("snapshot", "save")
+)
+SNAPSHOT_RECALL = REGISTRY.command(
+    "snapshot_recall", "restore a saved state", SNAPSHOT_NAME, needs=cap.SNAPSHOT, ctl=("snapshot", "recall")
+)
+SNAPSHOT_LIST = REGISTRY.command(
+    "snapshot_list", "names of the saved snapshots", role="observer", needs=cap.ANY_SOURCE, ctl=("snapshot", "list")
+)
+SNAPSHOT_DELETE = REGISTRY.command("snapshot_delete", "forget a snapshot", SNAPSHOT_NAME, needs=cap.SNAPSHOT, ctl=("snapshot", "delete"))
+LOADING = REGISTRY.command(
+    "loading",
+    "payload per station, fuel per tank, CG shift; out-of-limit loadings need confirm = true",
+    Arg("payload_kg", "mass_map", "station name -> kg", unit="kg"),
+    Arg("fuel_kg", "mass_map", "tank name -> kg", unit="kg"),
+    Arg("cg_x_mac", "number", "move the CG to this fraction of the MAC", lo=-1.0, hi=2.0),
+    Arg("confirm", "bool", "apply even if outside the profile's limits"),
+    Arg("preview", "bool", "only compute mass, CG and violations"),
+    needs=cap.LOADING,
+)
+
+# ---------------------------------------------------------------- controls
+CONTROLS = REGISTRY.command(
+    "controls",
+    "pilot inputs for scripted use (joystick axes take precedence while a device is connected)",
+    Arg("stick_pitch", "number", "pitch stick, pull positive", lo=-1.0, hi=1.0),
+    Arg("stick_roll", "number", "roll stick, right positive", lo=-1.0, hi=1.0),
+    Arg("pedal", "number", "pedals, right pedal positive", lo=-1.0, hi=1.0),
+    Arg("throttle", "numbers", "throttle lever (one value, or one per engine)", lo=0.0, hi=1.0),
+    Arg("release", "bool", "forget the command inputs (back to the trim and the joystick)"),
+    needs=cap.CONTROLS,
+)
+SURFACES = ("elevator", "aileron", "rudder", "flap")
+TRIM_SURFACES = REGISTRY.command(
+    "trim_surfaces",
+    "the hands-off (trim) deflection of surfaces",
+    *(Arg(f"{s}_rad", "number", f"{s} trim", lo=-1.0, hi=1.0, unit="rad") for s in SURFACES),
+    needs=cap.CONTROLS,
+)
+MANOEUVRE = REGISTRY.command(
+    "manoeuvre",
+    "inject a handling-qualities test input (step, pulse, doublet, 3211, ramp) on a control",
+    Arg("control", "string", "which control", required=True, choices=INPUT_CONTROLS, positional=True),
+    Arg("shape", "string", "input shape", required=True, choices=INPUT_SHAPES, positional=True),
+    Arg("amplitude", "number", "amplitude (for throttle and the stick inputs: a fraction)", required=True, lo=-2.0, hi=2.0, unit="rad"),
+    Arg("width_s", "number", "one unit of the shape", lo=0.01, hi=600.0, unit="s", default=1.0),
+    Arg("delay_s", "number", "start after this delay", lo=0.0, hi=3600.0, unit="s", default=0.0),
+    needs=cap.MANOEUVRE,
+)
+
+# ---------------------------------------------------------------- recording and replay
+RECORD_START = REGISTRY.command(
+    "record_start",
+    "record every physics frame (or at rate_hz) to CSV with a JSON sidecar",
+    Arg("path", "string", "CSV file (default: recordings/<profile>-<time>.csv)"),
+    Arg("rate_hz", "number", "rows per second (default: every physics step)", lo=0.01, hi=10000.0, unit="Hz"),
+    needs=cap.ANY_SOURCE,
+    ctl=("record", "start"),
+)
+RECORD_STOP = REGISTRY.command(
+    "record_stop", "stop recording; returns the file and its row count", needs=cap.ANY_SOURCE, ctl=("record", "stop")
+)
+SEEK = REGISTRY.command(
+    "seek",
+    "jump to a time of the recording (replay)",
+    Arg("t_s", "number", "time", required=True, unit="s", positional=True),
+    needs=cap.SEEK,
+)
+
+# ---------------------------------------------------------------- failures
+FAIL = REGISTRY.command(
+    "fail",
+    "arm a failure: now, at a time, after a delay, on a crossing or at random; until a time or for a duration",
+    Arg("id", "string", "failure id from the catalogue (engine.1, elevator, pitot, ...)", required=True, positional=True),
+    Arg("mode", "string", "failure mode of that id (flameout, jam, blocked, ...)", required=True, positional=True),
+    Arg("percent", "number", "power_loss / loss_of_effectiveness: how much is lost", lo=0.0, hi=100.0, unit="%"),
+    Arg("position", "number", "stuck_throttle: lever position (default: where it is)", lo=0.0, hi=1.0),
+    Arg("position_rad", "number", "jam: surface position (default: where it is)", lo=-1.6, hi=1.6, unit="rad"),
+    Arg("direction", "number", "hardover: +1 to the positive travel limit, -1 to the negative", lo=-1.0, hi=1.0),
+    Arg("rate_radps", "number", "runaway_trim / drift: rate", lo=-0.5, hi=0.5, unit="rad/s"),
+    Arg("at_s", "number", "start at this sim time", lo=0.0, hi=1e7, unit="s"),
+    Arg("after_s", "number", "start after this delay", lo=0.0, hi=1e7, unit="s"),
+    Arg("signal", "string", "start when this signal crosses value", choices=CROSSING_SIGNALS),
+    Arg("value", "number", "the crossing value, in the SI unit of the signal"),
+    Arg("sense", "string", "crossing while the signal rises or falls", choices=("rising", "falling")),
+    Arg("mtbf_s", "number", "start at random, mean time between failures", lo=1.0, hi=1e9, unit="s"),
+    Arg("seed", "integer", "random start: seed", lo=0, hi=2**31),
+    Arg("until_s", "number", "end at this sim time", lo=0.0, hi=1e7, unit="s"),
+    Arg("for_s", "number", "end this long after it starts", lo=0.0, hi=1e7, unit="s"),
+    needs=cap.FAILURES,
+    keyvalue=True,
+)
+FAILURE_CLEAR = REGISTRY.command(
+    "failure_clear",
+    "end the active failure of an id (and disarm its armed ones)",
+    Arg("id", "string", "failure id", required=True, positional=True),
+    needs=cap.FAILURES,
+)
+FAILURE_CLEAR_ALL = REGISTRY.command(
+    "failure_clear_all", "end every active failure and disarm every armed one", needs=cap.FAILURES, ctl=("failure-clear", "--all")
+)
+FAILURE_DISARM = REGISTRY.command(
+    "failure_disarm",
+    "disarm one armed failure by its number",
+    Arg("uid", "integer", "its number (from failures)", required=True, lo=1, positional=True),
+    needs=cap.FAILURES,
+)
+FAILURES = REGISTRY.command("failures", "armed failures (with the time to go) and active ones", role="observer", needs=cap.FAILURES)
+
+# ---------------------------------------------------------------- weather
+WEATHER = REGISTRY.command(
+    "weather",
+    "replace the whole weather at once (the map of docs/weather.md: wind layers, turbulence, visibility, ...)",
+    Arg("weather", "map", "the weather map", required=True, positional=True),
+    Arg("preview", "bool", "only validate it"),
+    needs=cap.WEATHER,
+)
+WEATHER_GET = REGISTRY.command("weather_get", "the weather now and the preset names", role="observer", needs=cap.WEATHER)
+WEATHER_PRESET = REGISTRY.command(
+    "weather_preset",
+    "apply a named preset (bundled or your own)",
+    Arg("name", "string", "preset name", required=True),
+    needs=cap.WEATHER,
+    ctl=("weather", "--preset"),
+)
+WEATHER_SAVE = REGISTRY.command(
+    "weather_save",
+    "save the weather now as your own preset",
+    Arg("name", "string", "preset name (letters, digits, _ and -)", required=True),
+    needs=cap.WEATHER,
+    ctl=("weather", "--save"),
+)
+GUST = REGISTRY.command(
+    "gust",
+    "trigger a MIL-F-8785C 1-cosine gust along a body axis (clear = true cancels one in progress)",
+    Arg("amplitude_mps", "number", "peak gust velocity (+ along the axis)", lo=-50.0, hi=50.0, unit="m/s", positional=True),
+    Arg("length_m", "number", "distance over which it builds up", lo=1.0, hi=2000.0, unit="m", positional=True),
+    Arg("axis", "string", "u (along x), v (along y) or w (along z, + down)", choices=("u", "v", "w"), positional=True),
+    Arg("shape", "string", "full: up and back down over 2 lengths; hold: up then hold", choices=("full", "hold"), default="full"),
+    Arg("clear", "bool", "cancel the gust in progress"),
+    needs=cap.GUST,
+)
+STORM = REGISTRY.command(
+    "storm",
+    "place an Oseguera-Bowles microburst (downdraft and outflow) ahead of the aircraft or at a position; clear = true removes it",
+    Arg("ahead_m", "number", "centre this far ahead along the ground track", lo=0.0, hi=100_000.0, unit="m", default=3000.0),
+    Arg("north_m", "number", "centre north position", unit="m"),
+    Arg("east_m", "number", "centre east position", unit="m"),
+    Arg("radius_m", "number", "downdraft radius", lo=100.0, hi=10_000.0, unit="m", default=1000.0),
+    Arg("u_max_mps", "number", "peak outflow", lo=0.0, hi=60.0, unit="m/s", default=20.0),
+    Arg("z_star_m", "number", "depth of the outflow", lo=50.0, hi=5000.0, unit="m", default=600.0),
+    Arg("eps_m", "number", "boundary-layer depth (less than z_star_m)", lo=1.0, hi=2000.0, unit="m", default=60.0),
+    Arg("clear", "bool", "remove the storm cell"),
+    needs=cap.STORM,
+)
 
 
-class CommandError(Exception):
-    """A command refused: an error code of :mod:`ftelab.wire` and a message for people."""
-
-    def __init__(self, code: str, message: str) -> None:
-        super().__init__(message)
-        self.code = code
-        self.message = message
-
-
-@dataclass(frozen=True)
-class Arg:
-    """One argument of a command."""
-
-    name: str
-    kind: str  # number | integer | string | bool | mass_map | numbers | map
-    help: str
-    required: bool = False
-    lo: float | None = None
-    hi: float | None = None
-    choices: tuple[str, ...] = ()
-
-    def describe(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"name": self.name, "kind": self.kind, "help": self.help, "required": self.required}
-        if self.lo is not None:
-            d["min"] = self.lo
-        if self.hi is not None:
-            d["max"] = self.hi
-        if self.choices:
-            d["choices"] = list(self.choices)
-        return d
-
-
-@dataclass(frozen=True)
-class CommandSpec:
-    name: str
-    help: str
-    args: tuple[Arg, ...]
-    role: str
-    needs: str | None
-    handler: Callable[["Daemon", dict[str, Any]], dict[str, Any]] = field(repr=False)
-
-    def describe(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"name": self.name, "help": self.help, "role": self.role, "args": [a.describe() for a in self.args]}
-        if self.needs is not None:
-            d["needs"] = self.needs
-        return d
-
-
-REGISTRY: dict[str, CommandSpec] = {}
-
-
-def command(
-    name: str, help: str, *args: Arg, role: str = "instructor", needs: str | None = None
-) -> Callable[[Callable[..., dict[str, Any]]], Callable[..., dict[str, Any]]]:
-    """Register a command handler ``fn(daemon, args) -> result``."""
-
-    def register(fn: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:
-        if name in REGISTRY:
-            raise ValueError(f"command {name!r} registered twice")
-        REGISTRY[name] = CommandSpec(name, help, tuple(args), role, needs, fn)
-        return fn
-
-    return register
-
-
-def _number(name: str, v: Any, a: Arg) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise CommandError(wire.BAD_ARGS, f"{name} must be a finite number, got {v!r}")
-    x = float(v)
-    if a.lo is not None and x < a.lo:
-        raise CommandError(wire.BAD_ARGS, f"{name} must be >= {a.lo:g}, got {x:g}")
-    if a.hi is not None and x > a.hi:
-        raise CommandError(wire.BAD_ARGS, f"{name} must be <= {a.hi:g}, got {x:g}")
-    return x
-
-
-def _string_keyed(v: Any, depth: int = 0) -> bool:
-    """A map whose maps (at any depth, through lists) have only string keys."""
-    if depth > 8:
-        return False
-    if isinstance(v, dict):
-        return all(isinstance(k, str) and _string_keyed(x, depth + 1) for k, x in v.items())
-    if isinstance(v, list):
-        return all(_string_keyed(x, depth + 1) for x in v)
-    return True
-
-
-def validate(spec: CommandSpec, raw: dict[str, Any]) -> dict[str, Any]:
-    """Check ``raw`` against the command's schema; returns the typed arguments."""
-    known = {a.name: a for a in spec.args}
-    unknown = sorted(set(raw) - set(known))
-    if unknown:
-        raise CommandError(wire.BAD_ARGS, f"{spec.name}: unknown argument(s) {', '.join(unknown)}; it takes {', '.join(known) or 'none'}")
-    out: dict[str, Any] = {}
-    for a in spec.args:
-        if a.name not in raw:
-            if a.required:
-                raise CommandError(wire.BAD_ARGS, f"{spec.name}: missing argument {a.name} ({a.help})")
-            continue
-        v = raw[a.name]
-        label = f"{spec.name}: {a.name}"
-        if a.kind == "number":
-            out[a.name] = _number(label, v, a)
-        elif a.kind == "integer":
-            if isinstance(v, bool) or not isinstance(v, int):
-                raise CommandError(wire.BAD_ARGS, f"{label} must be an integer, got {v!r}")
-            out[a.name] = int(_number(label, v, a))
-        elif a.kind == "string":
-            if not isinstance(v, str) or not v.strip() or len(v) > 200:
-                raise CommandError(wire.BAD_ARGS, f"{label} must be a non-empty string of at most 200 characters")
-            if a.choices and v not in a.choices:
-                raise CommandError(wire.BAD_ARGS, f"{label} must be one of {', '.join(a.choices)}, got {v!r}")
-            out[a.name] = v
-        elif a.kind == "bool":
-            if not isinstance(v, bool):
-                raise CommandError(wire.BAD_ARGS, f"{label} must be true or false, got {v!r}")
-            out[a.name] = v
-        elif a.kind == "mass_map":
-            if not isinstance(v, dict) or not all(isinstance(k, str) for k in v):
-                raise CommandError(wire.BAD_ARGS, f"{label} must be a map of name -> kg")
-            out[a.name] = {k: _number(f"{label}.{k}", x, Arg(k, "number", "", lo=0.0)) for k, x in v.items()}
-        elif a.kind == "map":
-            if not _string_keyed(v):
-                raise CommandError(wire.BAD_ARGS, f"{label} must be a map (name -> value) whose maps all have string keys")
-            out[a.name] = v
-        elif a.kind == "numbers":
-            vals = v if isinstance(v, list) else [v]
-            if not vals or len(vals) > 16:
-                raise CommandError(wire.BAD_ARGS, f"{label} must be a number or a list of 1..16 numbers")
-            out[a.name] = [_number(label, x, a) for x in vals]
-        else:  # pragma: no cover - a registry mistake
-            raise AssertionError(a.kind)
-    return out
-
-
-def run(daemon: "Daemon", name: str, raw_args: dict[str, Any], role: str) -> dict[str, Any]:
-    """Validate and execute one command; raises :class:`CommandError`."""
-    spec = REGISTRY.get(name)
-    if spec is None:
-        raise CommandError(wire.UNKNOWN_COMMAND, f"no command {name!r}; commands: {', '.join(sorted(REGISTRY))}")
-    if spec.role == "instructor" and role != "instructor":
-        raise CommandError(wire.FORBIDDEN, f"{name} needs the instructor role; this connection is an observer (read-only)")
-    if spec.needs is not None and spec.needs not in daemon.source.capabilities:
-        raise CommandError(wire.UNAVAILABLE, f"{name} is not available with the {daemon.source.kind} source")
-    args = validate(spec, raw_args)
-    return spec.handler(daemon, args)
-
-
-def catalogue_entries() -> list[dict[str, Any]]:
+def catalogue_entries() -> list[dict[str, object]]:
     return [REGISTRY[n].describe() for n in sorted(REGISTRY)]
 
 
-# The handlers live in ftelab.daemon.handlers (imported by the daemon), grouped by concern.
+def instructor_commands() -> frozenset[str]:
+    """The commands that need the instructor role."""
+    return frozenset(n for n, s in REGISTRY.items() if s.role == "instructor")

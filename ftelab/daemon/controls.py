@@ -7,7 +7,10 @@ nothing (the trim alone).  Each frame says which source drives each input.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+
+from ftelab.daemon.capabilities import Controls
 
 INPUTS = ("stick_pitch", "stick_roll", "pedal", "throttle")
 
@@ -36,3 +39,44 @@ class ControlInputs:
 
     def clear(self) -> None:
         self.command.clear()
+
+
+class Pilot:
+    """The pilot's inputs of the daemon: what commands and the joystick set, pushed into a
+    source that takes them (our equations; the others fly without our inputs)."""
+
+    def __init__(self, source: Controls | None) -> None:
+        self.inputs = ControlInputs()
+        self._source = source
+        self.sources: dict[str, str] = self.inputs.effective()[1]
+        """Where each input comes from now (``joystick``, ``command`` or ``trim``)."""
+
+    def command(self, values: Mapping[str, float | list[float]]) -> None:
+        """Inputs from a command (they hold until released or replaced)."""
+        self.inputs.command.update(values)
+
+    def release(self) -> None:
+        """Forget the command inputs (back to the trim and the joystick)."""
+        self.inputs.clear()
+
+    def joystick(self, values: Mapping[str, float]) -> None:
+        self.inputs.joystick.update(values)
+
+    def saved(self) -> dict[str, float | list[float]]:
+        """The command inputs, to restore with a snapshot."""
+        return dict(self.inputs.command)
+
+    def restore(self, command: Mapping[str, float | list[float]]) -> None:
+        self.inputs.command = dict(command)
+
+    def apply(self) -> None:
+        """Push the effective inputs into the source."""
+        values, self.sources = self.inputs.effective()
+        if self._source is None:
+            return
+        pilot = {k: v for k, v in values.items() if k != "throttle" and isinstance(v, float)}
+        thr = values.get("throttle")
+        throttle = None if thr is None else (thr[0] if isinstance(thr, list) and len(thr) == 1 else thr)
+        self._source.set_inputs(
+            stick_pitch=pilot.get("stick_pitch"), stick_roll=pilot.get("stick_roll"), pedal=pilot.get("pedal"), throttle=throttle
+        )

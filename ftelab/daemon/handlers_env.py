@@ -1,106 +1,70 @@
-"""The daemon's failure and weather commands (registered in :mod:`ftelab.daemon.commands`).
+"""The daemon's failure and weather handlers (declared in :mod:`ftelab.daemon.commands`).
 
 Failures are given as the same plain map a scenario's ``[[failures]]`` entry holds (id, mode,
 parameters, trigger); weather as the ``[weather]`` map, validated whole and applied at once (the
-console stages its edits and sends them in one command).  Every refusal changes nothing.
+console stages its edits and sends them in one command).  Every refusal changes nothing.  Each
+handler takes the source as the capability its command needs, and nothing of the daemon.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+import math
 
 from ftelab import wire
-from ftelab.daemon.commands import Arg, CommandError, command
+from ftelab.daemon import commands as c
+from ftelab.daemon.capabilities import Failures, Gusts, Storms, Weather, WireMap
+from ftelab.daemon.dispatch import on_source
+from ftelab.daemon.handlers import current
+from ftelab.daemon.schema import Args, CommandError
 from ftelab.paths import user_weather_presets
-from sim_core.environment.gust import CosineGust
+from sim_core.environment.gust import CosineGust, GustAxis, GustShape
 from sim_core.environment.microburst import Microburst
-from sim_core.environment.weather import load_presets, presets, save_preset, weather_from_mapping, weather_to_mapping
+from sim_core.environment.weather import WeatherSpec, load_presets, presets, save_preset, weather_from_mapping, weather_to_mapping
 from sim_core.errors import SimError
-from sim_core.failures.catalogue import CROSSING_SIGNALS
-
-if TYPE_CHECKING:
-    from ftelab.daemon.app import Daemon
-
-FAILURE_ARGS = (
-    Arg("id", "string", "failure id from the catalogue (engine.1, elevator, pitot, ...)", required=True),
-    Arg("mode", "string", "failure mode of that id (flameout, jam, blocked, ...)", required=True),
-    Arg("percent", "number", "power_loss / loss_of_effectiveness: how much is lost, %", lo=0.0, hi=100.0),
-    Arg("position", "number", "stuck_throttle: lever position 0..1 (default: where it is)", lo=0.0, hi=1.0),
-    Arg("position_rad", "number", "jam: surface position, rad (default: where it is)", lo=-1.6, hi=1.6),
-    Arg("direction", "number", "hardover: +1 to the positive travel limit, -1 to the negative", lo=-1.0, hi=1.0),
-    Arg("rate_radps", "number", "runaway_trim / drift: rate, rad/s", lo=-0.5, hi=0.5),
-    Arg("at_s", "number", "start at this sim time, s", lo=0.0, hi=1e7),
-    Arg("after_s", "number", "start after this delay, s", lo=0.0, hi=1e7),
-    Arg("signal", "string", "start when this signal crosses value", choices=CROSSING_SIGNALS),
-    Arg("value", "number", "the crossing value, SI unit of the signal"),
-    Arg("sense", "string", "crossing while the signal rises or falls", choices=("rising", "falling")),
-    Arg("mtbf_s", "number", "start at random, mean time between failures, s", lo=1.0, hi=1e9),
-    Arg("seed", "integer", "random start: seed", lo=0, hi=2**31),
-    Arg("until_s", "number", "end at this sim time, s", lo=0.0, hi=1e7),
-    Arg("for_s", "number", "end this long after it starts, s", lo=0.0, hi=1e7),
-)
 
 
-def _src(d: "Daemon") -> Any:
-    return d.source  # the registry checked the capability
-
-
-def _sim_error(exc: SimError) -> CommandError:
+def _bad(exc: SimError) -> CommandError:
     return CommandError(wire.BAD_ARGS, str(exc))
 
 
 # ---------------------------------------------------------------- failures
-@command(
-    "fail",
-    "arm a failure: now, at a time, after a delay, on a crossing or at random; until a time or for a duration",
-    *FAILURE_ARGS,
-    needs="failures",
-)
-def fail(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
+@on_source(c.FAIL)
+def fail(src: Failures, a: Args) -> WireMap:
     try:
-        return _src(d).fail(dict(a))
+        return src.fail(a.given())
     except SimError as exc:
-        raise _sim_error(exc) from None
+        raise _bad(exc) from None
 
 
-@command(
-    "failure_clear",
-    "end the active failure of an id (and disarm its armed ones)",
-    Arg("id", "string", "failure id", required=True),
-    needs="failures",
-)
-def failure_clear(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
+@on_source(c.FAILURE_CLEAR)
+def failure_clear(src: Failures, a: Args) -> WireMap:
     try:
-        return _src(d).clear_failure(a["id"])
+        return src.clear_failure(a.string("id"))
     except SimError as exc:
         raise CommandError(wire.NOT_FOUND, str(exc)) from None
 
 
-@command("failure_clear_all", "end every active failure and disarm every armed one", needs="failures")
-def failure_clear_all(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    return _src(d).clear_failure(None)
+@on_source(c.FAILURE_CLEAR_ALL)
+def failure_clear_all(src: Failures, a: Args) -> WireMap:
+    return src.clear_failure(None)
 
 
-@command(
-    "failure_disarm",
-    "disarm one armed failure by its number",
-    Arg("uid", "integer", "its number (from failures)", required=True, lo=1),
-    needs="failures",
-)
-def failure_disarm(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
+@on_source(c.FAILURE_DISARM)
+def failure_disarm(src: Failures, a: Args) -> WireMap:
     try:
-        return _src(d).disarm_failure(a["uid"])
+        return src.disarm_failure(a.integer("uid"))
     except SimError as exc:
         raise CommandError(wire.NOT_FOUND, str(exc)) from None
 
 
-@command("failures", "armed failures (with the time to go) and active ones", role="observer", needs="failures")
-def failures(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    return _src(d).failure_listing()
+@on_source(c.FAILURES)
+def failures(src: Failures, a: Args) -> WireMap:
+    return src.failure_listing()
 
 
 # ---------------------------------------------------------------- weather
-def _presets() -> dict[str, Any]:
+def _presets() -> dict[str, WeatherSpec]:
+    """The bundled presets and the user's own (which may replace a bundled one's name)."""
     out = dict(presets())
     path = user_weather_presets()
     if path.exists():
@@ -111,118 +75,88 @@ def _presets() -> dict[str, Any]:
     return out
 
 
-@command(
-    "weather",
-    "replace the whole weather at once (the map of docs/weather.md: wind layers, turbulence, visibility, ...)",
-    Arg("weather", "map", "the weather map", required=True),
-    Arg("preview", "bool", "only validate it"),
-    needs="weather",
-)
-def weather(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
+@on_source(c.WEATHER)
+def weather(src: Weather, a: Args) -> WireMap:
     try:
-        spec = weather_from_mapping(a["weather"], "weather")
+        spec = weather_from_mapping(a.mapping("weather"), "weather")
     except SimError as exc:
-        raise _sim_error(exc) from None
-    if a.get("preview"):
+        raise _bad(exc) from None
+    if a.flag("preview"):
         return {"weather": weather_to_mapping(spec), "applied": False}
-    _src(d).set_weather(spec)
+    src.set_weather(spec)
     return {"weather": weather_to_mapping(spec), "applied": True}
 
 
-@command("weather_get", "the weather now and the preset names", role="observer", needs="weather")
-def weather_get(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    return {**_src(d).weather_state(), "presets": sorted(_presets())}
+@on_source(c.WEATHER_GET)
+def weather_get(src: Weather, a: Args) -> WireMap:
+    return {**src.weather_state(), "presets": sorted(_presets())}
 
 
-@command(
-    "weather_preset", "apply a named preset (bundled or your own)", Arg("name", "string", "preset name", required=True), needs="weather"
-)
-def weather_preset(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
+@on_source(c.WEATHER_PRESET)
+def weather_preset(src: Weather, a: Args) -> WireMap:
+    name = a.string("name")
     known = _presets()
-    if a["name"] not in known:
-        raise CommandError(wire.NOT_FOUND, f"no weather preset {a['name']!r}; presets: {', '.join(sorted(known))}")
-    spec = known[a["name"]]
-    _src(d).set_weather(spec)
-    return {"name": a["name"], "weather": weather_to_mapping(spec)}
+    if name not in known:
+        raise CommandError(wire.NOT_FOUND, f"no weather preset {name!r}; presets: {', '.join(sorted(known))}")
+    src.set_weather(known[name])
+    return {"name": name, "weather": weather_to_mapping(known[name])}
 
 
-@command(
-    "weather_save",
-    "save the weather now as your own preset",
-    Arg("name", "string", "preset name (letters, digits, _ and -)", required=True),
-    needs="weather",
-)
-def weather_save(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    name = a["name"]
-    if not all(c.isalnum() or c in "_-" for c in name):
+@on_source(c.WEATHER_SAVE)
+def weather_save(src: Weather, a: Args) -> WireMap:
+    name = a.string("name")
+    if not all(ch.isalnum() or ch in "_-" for ch in name):
         raise CommandError(wire.BAD_ARGS, f"weather_save: preset names use letters, digits, _ and - only, got {name!r}")
     if name in presets():
         raise CommandError(wire.BAD_ARGS, f"weather_save: {name!r} is a bundled preset; choose another name")
     path = user_weather_presets()
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        save_preset(path, name, _src(d).sim.weather.spec)
+        save_preset(path, name, src.weather_spec())
     except (OSError, SimError) as exc:
         raise CommandError(wire.SIM_ERROR, f"cannot save the preset to {path}: {exc}") from None
     return {"name": name, "path": str(path)}
 
 
-@command(
-    "gust",
-    "trigger a MIL-F-8785C 1-cosine gust along a body axis (clear = true cancels one in progress)",
-    Arg("amplitude_mps", "number", "peak gust velocity, m/s (+ along the axis)", lo=-50.0, hi=50.0),
-    Arg("length_m", "number", "distance over which it builds up, m", lo=1.0, hi=2000.0),
-    Arg("axis", "string", "u (along x), v (along y) or w (along z, + down)", choices=("u", "v", "w")),
-    Arg("shape", "string", "full: up and back down over 2 lengths; hold: up then hold", choices=("full", "hold")),
-    Arg("clear", "bool", "cancel the gust in progress"),
-    needs="weather",
-)
-def gust(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    if a.get("clear"):
-        _src(d).trigger_gust(None)
+_AXES: dict[str, GustAxis] = {"u": "u", "v": "v", "w": "w"}
+_SHAPES: dict[str, GustShape] = {"full": "full", "hold": "hold"}
+
+
+@on_source(c.GUST)
+def gust(src: Gusts, a: Args) -> WireMap:
+    if a.flag("clear"):
+        src.trigger_gust(None)
         return {"gust": None}
     missing = [k for k in ("amplitude_mps", "length_m", "axis") if k not in a]
     if missing:
         raise CommandError(wire.BAD_ARGS, f"gust: missing argument(s) {', '.join(missing)} (or clear = true)")
     try:
-        g = CosineGust(a["amplitude_mps"], a["length_m"], a["axis"], a.get("shape", "full"))
+        g = CosineGust(a.number("amplitude_mps"), a.number("length_m"), _AXES[a.string("axis")], _SHAPES[a.string("shape")])
     except SimError as exc:
-        raise _sim_error(exc) from None
-    _src(d).trigger_gust(g)
+        raise _bad(exc) from None
+    src.trigger_gust(g)
     return {"amplitude_mps": g.amplitude_mps, "length_m": g.length_m, "axis": g.axis, "shape": g.shape}
 
 
-@command(
-    "storm",
-    "place an Oseguera-Bowles microburst (downdraft and outflow) ahead of the aircraft or at a position; clear = true removes it",
-    Arg("ahead_m", "number", "centre this far ahead along the ground track, m", lo=0.0, hi=100_000.0),
-    Arg("north_m", "number", "centre north position, m"),
-    Arg("east_m", "number", "centre east position, m"),
-    Arg("radius_m", "number", "downdraft radius, m", lo=100.0, hi=10_000.0),
-    Arg("u_max_mps", "number", "peak outflow, m/s", lo=0.0, hi=60.0),
-    Arg("z_star_m", "number", "depth of the outflow, m", lo=50.0, hi=5000.0),
-    Arg("eps_m", "number", "boundary-layer depth, m (less than z_star_m)", lo=1.0, hi=2000.0),
-    Arg("clear", "bool", "remove the storm cell"),
-    needs="weather",
-)
-def storm(d: "Daemon", a: dict[str, Any]) -> dict[str, Any]:
-    if a.get("clear"):
-        _src(d).place_storm(None)
+@on_source(c.STORM)
+def storm(src: Storms, a: Args) -> WireMap:
+    if a.flag("clear"):
+        src.place_storm(None)
         return {"storm": None}
-    s = dict(zip(d.source.signal_names, d.source.current().tolist()))
-    if "ahead_m" in a and ("north_m" in a or "east_m" in a):
+    s = current(src)
+    north_m, east_m = a.get_number("north_m"), a.get_number("east_m")
+    if "ahead_m" in a and (north_m is not None or east_m is not None):
         raise CommandError(wire.BAD_ARGS, "storm: give ahead_m or north_m/east_m, not both")
-    if "north_m" in a or "east_m" in a:
-        north, east = a.get("north_m", s["north_m"]), a.get("east_m", s["east_m"])
+    if north_m is not None or east_m is not None:
+        north = s["north_m"] if north_m is None else north_m
+        east = s["east_m"] if east_m is None else east_m
     else:
-        import math
-
-        ahead = a.get("ahead_m", 3000.0)
+        ahead = a.number("ahead_m")
         north = s["north_m"] + ahead * math.cos(s["track_rad"])
         east = s["east_m"] + ahead * math.sin(s["track_rad"])
     try:
-        m = Microburst(north, east, a.get("radius_m", 1000.0), a.get("u_max_mps", 20.0), a.get("z_star_m", 600.0), a.get("eps_m", 60.0))
+        m = Microburst(north, east, a.number("radius_m"), a.number("u_max_mps"), a.number("z_star_m"), a.number("eps_m"))
     except SimError as exc:
-        raise _sim_error(exc) from None
-    _src(d).place_storm(m)
+        raise _bad(exc) from None
+    src.place_storm(m)
     return {"storm": {"north_m": m.north_m, "east_m": m.east_m, "radius_m": m.radius_m, "u_max_mps": m.u_max_mps}}

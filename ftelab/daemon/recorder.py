@@ -10,17 +10,20 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
+from ftelab import wire
+from ftelab.daemon.capabilities import StateSource, WireMap
+from ftelab.daemon.events import Event, EventLog
+from ftelab.daemon.schema import CommandError
 from ftelab.recording import CsvRecorder, write_sidecar
 
 WRITE_PERIOD_S = 0.25
 
 
 class DaemonRecorder:
-    def __init__(self, path: Path, names: tuple[str, ...], *, every: int, meta: dict[str, Any]) -> None:
+    def __init__(self, path: Path, names: tuple[str, ...], *, every: int, meta: WireMap) -> None:
         self.path = Path(path)
         self.every = max(1, every)
         self._csv = CsvRecorder(self.path, names)
@@ -28,7 +31,8 @@ class DaemonRecorder:
         self._count = 0
         self._last_write = time.monotonic()
         self.meta = dict(meta)
-        self.meta.setdefault("events", [])
+        self._events: list[Event] = []
+        self.meta["events"] = self._events
         self.meta["status"] = "recording"
         self.started_wall = time.time()
         self.meta["started_utc_s"] = self.started_wall
@@ -59,11 +63,11 @@ class DaemonRecorder:
             self._buffer.clear()
         self._last_write = time.monotonic()
 
-    def event(self, event: dict[str, Any]) -> None:
-        self.meta["events"].append(event)
+    def event(self, event: Event) -> None:
+        self._events.append(event)
         self._sidecar()
 
-    def close(self, **final: Any) -> dict[str, Any]:
+    def close(self, **final: object) -> WireMap:
         self.write()
         self._csv.close()
         self.meta.update(final)
@@ -74,3 +78,51 @@ class DaemonRecorder:
 
     def _sidecar(self) -> None:
         write_sidecar(self.path, self.meta)
+
+
+class Recordings:
+    """Starting and stopping the daemon's recording (at most one at a time)."""
+
+    def __init__(self, source: StateSource, events: EventLog, *, record_dir: Path) -> None:
+        self._source = source
+        self._events = events
+        self.record_dir = record_dir
+        self.active: DaemonRecorder | None = None
+
+    def summary(self) -> WireMap:
+        """The frames' and the status's ``recording``: active, path, rows."""
+        rec = self.active
+        return {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0}
+
+    def start(self, path: Path | None, rate_hz: float | None) -> WireMap:
+        src = self._source
+        if self.active is not None:
+            raise CommandError(wire.UNAVAILABLE, f"already recording to {self.active.path}")
+        every = 1 if not rate_hz else max(1, round(1.0 / (rate_hz * src.dt)))
+        description = src.describe()
+        if path is None:
+            profile = description.get("profile")
+            name = profile.get("name") if isinstance(profile, dict) else None
+            path = self.record_dir / f"{name or src.kind}-{time.strftime('%Y%m%d-%H%M%S')}.csv"
+        meta: WireMap = {
+            "command": "ftelab daemon",
+            "catalogue": description,
+            "dt_s": src.dt,
+            "rate_hz": 1.0 / (every * src.dt),
+            "t_start_s": src.time_s(),
+        }
+        try:
+            self.active = DaemonRecorder(path, src.signal_names, every=every, meta=meta)
+        except OSError as exc:
+            raise CommandError(wire.BAD_ARGS, f"cannot record to {path}: {exc}") from None
+        self.active.add(src.current()[None, :])
+        self._events.emit("recording", f"recording started: {path}", path=str(path))
+        return {"path": str(path), "rate_hz": 1.0 / (every * src.dt)}
+
+    def stop(self) -> WireMap:
+        rec = self.active
+        if rec is None:
+            raise CommandError(wire.UNAVAILABLE, "not recording")
+        self._events.emit("recording", f"recording stopped: {rec.path}", path=str(rec.path))
+        self.active = None
+        return rec.close(t_end_s=self._source.time_s())

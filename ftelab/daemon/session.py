@@ -12,12 +12,13 @@ from __future__ import annotations
 import asyncio
 import logging
 import time
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from typing import Protocol
 
 from ftelab import wire
-
-if TYPE_CHECKING:
-    from ftelab.daemon.app import Daemon
+from ftelab.daemon.capabilities import StateSource, WireMap
+from ftelab.daemon.events import AlarmBoard, EventLog
+from ftelab.daemon.schema import Role
 
 log = logging.getLogger(__name__)
 
@@ -28,14 +29,34 @@ MAX_BAD_MESSAGES = 50
 HELLO_TIMEOUT_S = 10.0
 
 
+class Host(Protocol):
+    """What a session needs of the daemon."""
+
+    @property
+    def tcp_token(self) -> str | None: ...
+
+    @property
+    def source(self) -> StateSource: ...
+
+    @property
+    def events(self) -> EventLog: ...
+
+    @property
+    def alarms(self) -> AlarmBoard: ...
+
+    def execute(self, session: "Session", name: str, args: Mapping[str, object], command_id: int) -> WireMap: ...
+
+    def welcome(self, session: "Session") -> WireMap: ...
+
+
 class Session:
-    def __init__(self, daemon: "Daemon", reader: asyncio.StreamReader, writer: asyncio.StreamWriter, *, transport: str, peer: str) -> None:
+    def __init__(self, daemon: Host, reader: asyncio.StreamReader, writer: asyncio.StreamWriter, *, transport: str, peer: str) -> None:
         self.daemon = daemon
         self.reader = reader
         self.writer = writer
         self.transport = transport
         self.peer = peer
-        self.role = "observer"
+        self.role: Role = "observer"
         self.client_name = ""
         self.greeted = False
         self.frames_hz = 0.0
@@ -56,7 +77,7 @@ class Session:
         self.decoder = wire.Decoder(wire.MAX_CLIENT_MESSAGE)
 
     # --- output --------------------------------------------------------------------------
-    def send(self, message: dict[str, Any]) -> None:
+    def send(self, message: Mapping[str, object]) -> None:
         if self._closing:
             return
         data = wire.encode(message)
@@ -68,7 +89,7 @@ class Session:
             return
         self._wake.set()
 
-    def offer_frame(self, frame: dict[str, Any]) -> None:
+    def offer_frame(self, frame: WireMap) -> None:
         if self._closing:
             return
         if self._latest_frame is not None:
@@ -86,9 +107,11 @@ class Session:
                     if self._queue:
                         data = self._queue.pop(0)
                         self._queued_bytes -= len(data)
-                    else:
-                        data, self._latest_frame = self._latest_frame, None  # type: ignore[assignment]
+                    elif self._latest_frame is not None:
+                        data, self._latest_frame = self._latest_frame, None
                         self.frames_sent += 1
+                    else:
+                        break
                     self.writer.write(data)
                     await self.writer.drain()
                 if self._closing:
@@ -114,6 +137,10 @@ class Session:
         self._wake.set()
 
     @property
+    def closing(self) -> bool:
+        return self._closing
+
+    @property
     def label(self) -> str:
         return f"{self.client_name or 'client'}@{self.peer}"
 
@@ -129,7 +156,7 @@ class Session:
 
     async def reader_task(self) -> None:
         try:
-            while not self._closing:
+            while not self.closing:
                 timeout = None if self.greeted else HELLO_TIMEOUT_S
                 try:
                     data = await asyncio.wait_for(self.reader.read(65536), timeout)
@@ -145,7 +172,7 @@ class Session:
                             self.close(item.message)
                     else:
                         self._handle(item)
-                    if self._closing:
+                    if self.closing:  # the message closed it (bye, too large, a bad hello)
                         break
         except (ConnectionError, OSError):
             pass
@@ -159,7 +186,7 @@ class Session:
         if self.bad_messages > MAX_BAD_MESSAGES:
             self.close(f"more than {MAX_BAD_MESSAGES} malformed messages")
 
-    def _handle(self, msg: dict[str, Any]) -> None:
+    def _handle(self, msg: wire.Message) -> None:
         try:
             wire.check_client_message(msg)
         except wire.ProtocolViolation as exc:
@@ -187,7 +214,7 @@ class Session:
         elif kind == "bye":
             self.close("bye")
 
-    def _hello(self, msg: dict[str, Any]) -> None:
+    def _hello(self, msg: wire.Message) -> None:
         if self.greeted:
             self._bad(wire.BAD_MESSAGE, "hello was already received")
             return
@@ -209,9 +236,9 @@ class Session:
         self.client_name = msg.get("client", "")[:80]
         self.greeted = True
         self.send(self.daemon.welcome(self))
-        self.daemon.emit_event("client", f"{self.label} connected as {self.role}", client=self.label, role=self.role)
+        self.daemon.events.emit("client", f"{self.label} connected as {self.role}", client=self.label, role=self.role)
 
-    def _subscribe(self, msg: dict[str, Any]) -> None:
+    def _subscribe(self, msg: wire.Message) -> None:
         names = msg.get("signals")
         if names is not None:
             known = set(self.daemon.source.signal_names)
@@ -232,5 +259,5 @@ class Session:
             "alarms": self.want_alarms,
         })  # fmt: skip
         if self.want_alarms:
-            for alarm in self.daemon.active_alarms():
+            for alarm in self.daemon.alarms.active():
                 self.send(alarm)

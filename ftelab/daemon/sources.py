@@ -1,19 +1,23 @@
-"""State sources behind one interface: the built-in engine, a recording (replay), and later X-Plane.
+"""Our own state sources: the built-in engine and a recording played back (replay).
 
-A source advances in steps of ``dt`` simulated seconds, returns the signal rows it produced, and
-offers the operations its ``capabilities`` name; the daemon's commands call those operations and
-refuse, with a clear error, the ones a source does not have.
+Each implements the Protocols of :mod:`ftelab.daemon.capabilities` it names as its bases (mypy
+checks it implements them fully); the daemon's commands use what a source's type offers and
+refuse the rest with ``unavailable``.  X-Plane is the third source
+(:mod:`ftelab.daemon.xplane_source`).
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Protocol
 
 import numpy as np
 
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon.capabilities import OperatingLimits, SourceEvent, WireMap
 from sim_core.aircraft.loading import LoadingCheck
 from sim_core.analysis.trim import TrimResult, TrimTarget
 from sim_core.environment.gust import CosineGust
@@ -23,9 +27,14 @@ from sim_core.environment.weather import catalogue as weather_catalogue
 from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import DivergenceError, SimError
 from sim_core.failures.catalogue import CROSSING_SIGNALS, TRIGGER_KEYS, catalogue_entries
-from sim_core.scenario import Scenario
+from sim_core.scenario import Scenario, ScriptedInput
 from sim_core.signals import signal_table
 from sim_core.simulation import Simulation, Snapshot
+
+log = logging.getLogger(__name__)
+
+SURFACES = ("elevator", "aileron", "rudder", "flap")
+"""The surfaces in the order of the engine's trim vector (sim_core.aircraft.model.SURFACES)."""
 
 
 class SourceStopped(Exception):
@@ -37,36 +46,20 @@ class SourceStopped(Exception):
         self.rows = rows if rows is not None else np.zeros((0, 0))
 
 
-class StateSource(Protocol):
-    kind: str
-    dt: float
-    signal_names: tuple[str, ...]
-    capabilities: frozenset[str]
-
-    def advance(self, n: int) -> np.ndarray: ...
-
-    def current(self) -> np.ndarray: ...
-
-    def time_s(self) -> float: ...
-
-    def describe(self) -> dict[str, Any]: ...
-
-
-ENGINE_CAPABILITIES = frozenset(
-    {"step", "reset", "trim", "reposition", "snapshot", "loading", "controls", "manoeuvre", "failures", "weather"}
-)
-
-
-class EngineSource:
+class EngineSource(
+    cap.Stepping, cap.Resetting, cap.Trimming, cap.Snapshots, cap.Loading, cap.Controls, cap.Manoeuvres,
+    cap.Failures, cap.Weather, cap.Gusts, cap.Storms, cap.EventSource, cap.Limited,
+):  # fmt: skip
     """The built-in equations of motion (a :class:`~sim_core.simulation.Simulation`)."""
 
     kind = "engine"
-    capabilities = ENGINE_CAPABILITIES
+    reasons: Mapping[str, str] = {}
 
     def __init__(self, profile: str, scenario: Scenario, *, dt: float | None = None) -> None:
         self.sim = Simulation(profile, scenario, dt=dt)
         self.dt = self.sim.dt
         self.signal_names = self.sim.signal_names
+        self.n_engines = self.sim.n_engines
         self._row = self.sim.signal_vector()
 
     # --- stepping -------------------------------------------------------------------------
@@ -112,32 +105,63 @@ class EngineSource:
         self.sim.restore(snap)
         self.refresh()
 
-    def set_loading(self, **kwargs: Any) -> LoadingCheck:
-        check = self.sim.set_loading(**kwargs)
+    def set_loading(
+        self, *, payload_kg: Mapping[str, float] | None = None, fuel_kg: Mapping[str, float] | None = None, cg_x_mac: float | None = None
+    ) -> LoadingCheck:
+        check = self.sim.set_loading(payload_kg=_dict(payload_kg), fuel_kg=_dict(fuel_kg), cg_x_mac=cg_x_mac)
         self.refresh()
         return check
 
-    def preview_loading(self, **kwargs: Any) -> LoadingCheck:
+    def preview_loading(
+        self, *, payload_kg: Mapping[str, float] | None = None, fuel_kg: Mapping[str, float] | None = None, cg_x_mac: float | None = None
+    ) -> LoadingCheck:
         """The mass, CG and violations a loading would give, without applying it."""
         snap = self.sim.snapshot()
         try:
-            return self.sim.set_loading(**kwargs)
+            return self.sim.set_loading(payload_kg=_dict(payload_kg), fuel_kg=_dict(fuel_kg), cg_x_mac=cg_x_mac)
         finally:
             self.sim.restore(snap)
 
-    def loading_state(self) -> dict[str, Any]:
+    def loading_state(self) -> WireMap:
         """The loading now: payload per station, fuel per tank, mass, CG and any violations."""
         check = self.sim.loading_check()
         return {**self.sim.current_loading(), "mass_kg": check.mass_kg, "cg_x_mac": check.cg_x_mac, "violations": list(check.violations)}
 
+    # --- pilot inputs and test inputs ---------------------------------------------------------
+    def set_inputs(
+        self,
+        *,
+        stick_pitch: float | None = None,
+        stick_roll: float | None = None,
+        pedal: float | None = None,
+        throttle: float | Sequence[float] | None = None,
+    ) -> None:
+        if stick_pitch is not None or stick_roll is not None or pedal is not None:
+            self.sim.set_pilot(stick_pitch=stick_pitch, stick_roll=stick_roll, pedal=pedal)
+        if throttle is not None:
+            self.sim.set_throttle(throttle)
+        self.refresh()
+
+    def trim_surfaces(self) -> dict[str, float]:
+        # sim_core.simulation.Simulation keeps the trim deflections in _trim_surf, in SURFACES order
+        return dict(zip(SURFACES, self.sim._trim_surf.tolist()))
+
+    def set_trim_surfaces(self, deflections_rad: Mapping[str, float]) -> dict[str, float]:
+        self.sim.set_trim_surfaces(**deflections_rad)
+        self.refresh()
+        return self.trim_surfaces()
+
+    def inject_input(self, control: str, shape: str, amplitude: float, *, width_s: float, delay_s: float) -> ScriptedInput:
+        return self.sim.inject_input(control, shape, amplitude, width_s=width_s, delay_s=delay_s)
+
     # --- failures and weather ----------------------------------------------------------------
-    def fail(self, spec: dict[str, Any]) -> dict[str, Any]:
+    def fail(self, spec: Mapping[str, object]) -> WireMap:
         """Arm a failure given as a plain map (:func:`sim_core.failures.catalogue.failure_from_mapping`)."""
-        uid = self.sim.fail(spec)
+        uid = self.sim.fail(dict(spec))
         self.refresh()
         return {"uid": uid, **self.failure_listing()}
 
-    def clear_failure(self, failure_id: str | None) -> dict[str, Any]:
+    def clear_failure(self, failure_id: str | None) -> WireMap:
         if failure_id is None:
             self.sim.clear_failures()
         else:
@@ -145,11 +169,11 @@ class EngineSource:
         self.refresh()
         return self.failure_listing()
 
-    def disarm_failure(self, uid: int) -> dict[str, Any]:
+    def disarm_failure(self, uid: int) -> WireMap:
         self.sim.disarm_failure(uid)
         return self.failure_listing()
 
-    def failure_listing(self) -> dict[str, Any]:
+    def failure_listing(self) -> WireMap:
         """Armed and active failures, and the sim time their countdowns refer to."""
         return {"t_s": self.sim.time_s, **self.sim.failures.listing(self.sim.time_s)}
 
@@ -160,7 +184,10 @@ class EngineSource:
         self.sim.set_weather(spec)
         self.refresh()
 
-    def weather_state(self) -> dict[str, Any]:
+    def weather_spec(self) -> WeatherSpec:
+        return self.sim.weather.spec
+
+    def weather_state(self) -> WireMap:
         """The weather now (its map), the storm cell and the gust in progress."""
         w = self.sim.weather
         storm = w.storm
@@ -197,15 +224,15 @@ class EngineSource:
                 f"radius {storm.radius_m:.0f} m, peak outflow {storm.u_max_mps:.1f} m/s",
             )
 
-    def pop_events(self) -> list[dict[str, Any]]:
+    def pop_events(self) -> Sequence[SourceEvent]:
         return self.sim.pop_events()
 
-    def limits(self) -> dict[str, float]:
+    def limits(self) -> OperatingLimits:
         """Operating limits to watch: Vne (CAS), Mmo, stall angle of attack."""
         lim = self.sim.profile.limits
         return {"vne_mps": lim.vne_mps, "mmo": lim.mmo, "stall_alpha_rad": lim.stall_alpha_rad}
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> WireMap:
         p = self.sim.profile
         lim = p.limits
         env = lim.cg_envelope
@@ -252,11 +279,14 @@ class EngineSource:
         }
 
 
-class ReplaySource:
+class ReplaySource(cap.Seeking):
     """A recording (CSV with the signal names, plus its JSON sidecar) played back as a source."""
 
     kind = "replay"
-    capabilities = frozenset({"step", "seek"})
+    reasons: Mapping[str, str] = dict.fromkeys(
+        ("reset", "trim", "reposition", "snapshot", "loading", "controls", "manoeuvre", "failures", "weather", "gust", "storm"),
+        "a recording plays back what was flown",
+    )
 
     def __init__(self, csv_path: Path) -> None:
         path = Path(csv_path)
@@ -275,8 +305,7 @@ class ReplaySource:
         steps = np.diff(self._t)
         self.dt = float(np.median(steps)) if np.all(steps > 0) else 1.0 / 120.0
         self._index = 0
-        sidecar = path.with_suffix(".json")
-        self.meta: dict[str, Any] = json.loads(sidecar.read_text()) if sidecar.exists() else {}
+        self.meta = _sidecar(path.with_suffix(".json"))
 
     @property
     def duration_s(self) -> float:
@@ -290,7 +319,8 @@ class ReplaySource:
         return self._data[start : self._index + 1]
 
     def current(self) -> np.ndarray:
-        return self._data[self._index]
+        row: np.ndarray = self._data[self._index]
+        return row
 
     def time_s(self) -> float:
         return float(self._t[self._index])
@@ -300,18 +330,39 @@ class ReplaySource:
         self._index = int(np.clip(np.searchsorted(self._t, t_s, side="right") - 1, 0, len(self._t) - 1))
         return self.time_s()
 
-    def describe(self) -> dict[str, Any]:
-        units = self.meta.get("units", {})
+    def describe(self) -> WireMap:
+        units = _map(self.meta.get("units"))
         return {
             "source": self.kind,
             "dt_s": self.dt,
             "recording": {"path": str(self.path), "rows": int(self._data.shape[0]), "t0_s": float(self._t[0]), "t1_s": float(self._t[-1])},
-            "profile": self.meta.get("profile", {}),
-            "scenario": self.meta.get("scenario", {}),
-            "signals": [{"name": n, "unit": units.get(n, ""), "meaning": ""} for n in self.signal_names],
+            "profile": _map(self.meta.get("profile")),
+            "scenario": _map(self.meta.get("scenario")),
+            "signals": [{"name": n, "unit": str(units.get(n, "")), "meaning": ""} for n in self.signal_names],
             "stations": [],
             "tanks": [],
             "engines": [],
             "failures": [],
             "weather": [],
         }
+
+
+def _dict(m: Mapping[str, float] | None) -> dict[str, float] | None:
+    return None if m is None else dict(m)
+
+
+def _map(v: object) -> dict[str, object]:
+    """A map of the sidecar, or an empty one when it is missing or not a map."""
+    return {str(k): x for k, x in v.items()} if isinstance(v, dict) else {}
+
+
+def _sidecar(path: Path) -> dict[str, object]:
+    """A recording's JSON sidecar (what produced it); missing or unreadable, nothing is known."""
+    if not path.exists():
+        return {}
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        log.warning("%s: unreadable sidecar (%s); replaying without it", path, exc)
+        return {}
+    return _map(data)

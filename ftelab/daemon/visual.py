@@ -13,12 +13,29 @@ import asyncio
 import logging
 import math
 import time
-from typing import Any
+from typing import Protocol
+
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon.capabilities import StateSource, WireMap
+from ftelab.daemon.events import AlarmBoard, EventLog
 
 log = logging.getLogger("ftelab.daemon.visual")
 
 
-class VisualStream:
+class Stage(Protocol):
+    """What the visual stream needs of the daemon: the state to show, where to say how it goes."""
+
+    @property
+    def source(self) -> StateSource: ...
+
+    @property
+    def events(self) -> EventLog: ...
+
+    @property
+    def alarms(self) -> AlarmBoard: ...
+
+
+class VisualStream(cap.Linked, cap.Closing):
     """Streams the daemon's current state to X-Plane as its visual system."""
 
     def __init__(self, *, host: str | None, port: int | None, version: int | str = "auto", rate_hz: float = 60.0) -> None:
@@ -26,26 +43,26 @@ class VisualStream:
 
         self.rate_hz = rate_hz
         self.link = XPlaneLink(host=host, port=port, version=version, signals=("t_s",), n_engines=1, rate_hz=5.0, on_event=self._on_event)
-        self._task: asyncio.Task[Any] | None = None
-        self._daemon: Any = None
+        self._task: asyncio.Task[None] | None = None
+        self._daemon: Stage | None = None
         self.sent = 0
         self.send_times: list[float] = []
 
     def _on_event(self, kind: str, message: str) -> None:
         d = self._daemon
         if d is not None:
-            d.emit_event("link", f"visual: {message}")
+            d.events.emit("link", f"visual: {message}")
             if "stale" in message:
-                d.raise_alarm("xplane_link", "critical", f"visual: {message}")
-            elif "xplane_link" in d.alarms and "link up" in message:
-                d.clear_alarm("xplane_link")
+                d.alarms.raise_alarm("xplane_link", "critical", f"visual: {message}")
+            elif "xplane_link" in d.alarms.alarms and "link up" in message:
+                d.alarms.clear_alarm("xplane_link")
 
-    async def start(self, daemon: Any, timeout_s: float = 10.0) -> None:
+    async def start(self, daemon: Stage, timeout_s: float = 10.0) -> None:
         self._daemon = daemon
         await self.link.start(timeout_s=timeout_s)
         self.link.start_visual()
         self._task = asyncio.get_running_loop().create_task(self._run())
-        daemon.emit_event(
+        daemon.events.emit(
             "link", f"visual mode: streaming our aircraft to X-Plane {self.link.stats().get('version')} at {self.rate_hz:g} Hz"
         )
 
@@ -65,7 +82,9 @@ class VisualStream:
 
     def send_current(self) -> None:
         d = self._daemon
-        row = dict(zip(d.source.signal_names, d.source.current().tolist()))
+        if d is None:
+            return
+        row: dict[str, float] = dict(zip(d.source.signal_names, d.source.current().tolist()))
         if not all(math.isfinite(row.get(k, math.nan)) for k in ("lat_deg", "lon_deg", "alt_msl_m", "psi_rad", "theta_rad", "phi_rad")):
             return
         surfaces = {k: row[k] for k in ("elevator_rad", "aileron_rad", "rudder_rad", "flap_rad") if k in row}
@@ -78,7 +97,7 @@ class VisualStream:
         self.send_times.append(time.monotonic())
         del self.send_times[:-600]
 
-    def stats(self) -> dict[str, Any]:
+    def link_stats(self) -> WireMap:
         t = self.send_times
         rate = (len(t) - 1) / (t[-1] - t[0]) if len(t) > 1 and t[-1] > t[0] else 0.0
         link = self.link.stats()

@@ -16,18 +16,31 @@ import asyncio
 import logging
 import math
 import time
-from typing import Any
+from collections.abc import Mapping, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon.capabilities import AlarmSink, OperatingLimits, SourceEvent, WireMap
 from sim_core.aircraft.loading import LoadingCheck
 from sim_core.environment.weather import WeatherSpec, weather_to_mapping
 from sim_core.environment.weather import catalogue as weather_catalogue
 from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import FailureError, LoadingError, SimError
-from sim_core.failures.catalogue import CROSSING_SIGNALS, PERCENT, TRIGGER_KEYS, FailureDef, Param, catalogue_entries, failure_from_mapping
+from sim_core.failures.catalogue import (
+    CROSSING_SIGNALS,
+    PERCENT,
+    TRIGGER_KEYS,
+    FailureDef,
+    Param,
+    System,
+    catalogue_entries,
+    failure_from_mapping,
+)  # fmt: skip
 from sim_core.failures.manager import FailureManager
 from sim_core.signals import signal_names, signal_table
+from xplane.catalogue import Catalogue
 from xplane.errors import XPlaneError
 
 log = logging.getLogger("ftelab.daemon.xplane")
@@ -44,11 +57,16 @@ _MODE_PARAMS = {
 }  # fmt: skip
 
 
-class XPlaneSource:
+class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSource, cap.Limited, cap.Linked, cap.Closing, cap.Attaching):
     """X-Plane, seen through the UDP link, as a state source."""
 
     kind = "xplane"
-    capabilities = frozenset({"loading", "failures", "weather"})
+    reasons: Mapping[str, str] = {
+        **dict.fromkeys(("step", "seek"), "X-Plane runs on its own clock"),
+        **dict.fromkeys(("reset", "trim", "reposition", "snapshot", "controls", "manoeuvre"), "X-Plane flies its own flight model"),
+        "gust": "X-Plane offers no writable gust: a 1-cosine gust works with our own model only (docs/xplane.md)",
+        "storm": "X-Plane offers no microburst injection: storm cells work with our own model only (docs/xplane.md)",
+    }
 
     def __init__(
         self, *, host: str | None, port: int | None, version: int | str = "auto", dt: float = 1.0 / 120.0, rate_hz: float = 60.0
@@ -68,7 +86,7 @@ class XPlaneSource:
         self.failures = FailureManager({}, 0)
         self._weather = WeatherSpec()
         self._pending: set[asyncio.Task[Any]] = set()
-        self._daemon: Any = None
+        self._daemon: AlarmSink | None = None
         self._t_packet = 0.0
         self._reapply = False
         self._weather_set = False
@@ -79,7 +97,7 @@ class XPlaneSource:
     async def start(self, timeout_s: float = 10.0) -> None:
         """Find X-Plane, subscribe, and learn the aircraft (engine count, failures offered)."""
         await self.link.start(timeout_s=timeout_s)
-        cat = self.link.catalogue
+        cat = self._catalogue
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and not math.isfinite(self.link.values.get("alt_msl_m", math.nan)):
             await asyncio.sleep(0.05)
@@ -108,11 +126,11 @@ class XPlaneSource:
             t.cancel()
         await self.link.close()
 
-    def attach(self, daemon: Any) -> None:
-        """The daemon, for link alarms (stale / back)."""
-        self._daemon = daemon
+    def attach(self, alarms: AlarmSink) -> None:
+        """Where to raise the link's alarms (stale / back)."""
+        self._daemon = alarms
         if self.link.stats().get("state") != "up":
-            daemon.raise_alarm("xplane_link", "critical", f"X-Plane at {self.link.host}:{self.link.port} does not answer yet")
+            alarms.raise_alarm("xplane_link", "critical", f"X-Plane at {self.link.host}:{self.link.port} does not answer yet")
 
     def _on_link_event(self, kind: str, message: str) -> None:
         self._events.append({"kind": "link", "t_s": self.time_s(), "text": message})
@@ -130,11 +148,8 @@ class XPlaneSource:
         t = self._row[self._index["t_s"]] if self._index else math.nan
         return float(t) if math.isfinite(t) else time.monotonic() - self._t0
 
-    def advance(self, n: int) -> np.ndarray:
-        """One row of the latest X-Plane values (X-Plane runs on its own clock; ``n`` is ignored
-        except that nothing is produced when no time is asked for)."""
-        if n <= 0:
-            return np.zeros((0, len(self.signal_names)))
+    def poll(self) -> np.ndarray:
+        """One row of the latest X-Plane values (X-Plane runs on its own clock)."""
         values = self.link.values
         fresh = self.link.t_last_packet != self._t_packet
         self._t_packet = self.link.t_last_packet
@@ -168,12 +183,19 @@ class XPlaneSource:
     def current(self) -> np.ndarray:
         return self._row
 
-    def pop_events(self) -> list[dict[str, Any]]:
+    def pop_events(self) -> Sequence[SourceEvent]:
         ev, self._events = self._events, []
         return ev
 
     # --- failures -----------------------------------------------------------------------------
-    def _failure_catalogue(self, cat: Any) -> dict[str, FailureDef]:
+    @property
+    def _catalogue(self) -> Catalogue:
+        cat = self.link.catalogue
+        if cat is None:
+            raise XPlaneError("not connected to X-Plane yet")
+        return cat
+
+    def _failure_catalogue(self, cat: Catalogue) -> dict[str, FailureDef]:
         """The failures this X-Plane version can carry out, in our ids (engines 1..n, the
         surfaces, the instruments), each with the modes its catalogue supports."""
         ids = [f"engine.{i + 1}" for i in range(self.n_engines)] + [
@@ -211,18 +233,18 @@ class XPlaneSource:
                     continue
                 modes[m] = tuple(_PARAMS[p] for p in _MODE_PARAMS.get(m, ()))
             if modes:
-                system = (
+                system: System = (
                     "engines"
                     if fid.startswith("engine.")
                     else ("instruments" if fid in ("pitot", "static", "attitude", "heading") else "flight controls")
                 )
-                out[fid] = FailureDef(fid, system, fid, modes, index=int(fid.split(".")[1]) - 1 if fid.startswith("engine.") else -1)  # type: ignore[arg-type]
+                out[fid] = FailureDef(fid, system, fid, modes, index=int(fid.split(".")[1]) - 1 if fid.startswith("engine.") else -1)
         return out
 
-    def fail(self, spec: dict[str, Any]) -> dict[str, Any]:
-        parsed = failure_from_mapping(spec, self._failure_defs)
+    def fail(self, spec: Mapping[str, object]) -> WireMap:
+        parsed = failure_from_mapping(dict(spec), self._failure_defs)
         try:
-            self.link.catalogue.failure_writes(parsed.id, parsed.mode, parsed.params)  # refuse now what X-Plane cannot do
+            self._catalogue.failure_writes(parsed.id, parsed.mode, parsed.params)  # refuse now what X-Plane cannot do
         except XPlaneError as exc:
             raise FailureError(str(exc)) from None
         uid, event = self.failures.arm(parsed, self.time_s())
@@ -240,7 +262,7 @@ class XPlaneSource:
             return
         params = {k: v for k, v in f.items() if k in _PARAMS}
         try:
-            writes = self.link.catalogue.failure_writes(f["id"], f["mode"], params, clear=e["kind"] == "failure_cleared")
+            writes = self._catalogue.failure_writes(f["id"], f["mode"], params, clear=e["kind"] == "failure_cleared")
         except XPlaneError as exc:
             self._events.append({"kind": "link", "t_s": self.time_s(), "text": f"cannot write {f.get('id')}: {exc}"})
             return
@@ -251,7 +273,7 @@ class XPlaneSource:
         for act in self.failures.active.values():
             f = act.spec
             try:
-                self._write(self.link.catalogue.failure_writes(f.id, f.mode, f.params), f"{f.id} {f.mode} (again)")
+                self._write(self._catalogue.failure_writes(f.id, f.mode, f.params), f"{f.id} {f.mode} (again)")
             except XPlaneError:
                 continue
         if self._weather_set:
@@ -264,18 +286,18 @@ class XPlaneSource:
                 {"kind": "link", "t_s": self.time_s(), "text": "X-Plane came back: the active failures and the weather were written again"}
             )
 
-    def clear_failure(self, failure_id: str | None) -> dict[str, Any]:
+    def clear_failure(self, failure_id: str | None) -> WireMap:
         events = self.failures.clear_all(self.time_s()) if failure_id is None else self.failures.clear(failure_id, self.time_s())
         self._events += events
         for e in events:
             self._apply_failure_event(e)
         return self.failure_listing()
 
-    def disarm_failure(self, uid: int) -> dict[str, Any]:
+    def disarm_failure(self, uid: int) -> WireMap:
         self.failures.disarm(uid)
         return self.failure_listing()
 
-    def failure_listing(self) -> dict[str, Any]:
+    def failure_listing(self) -> WireMap:
         return {"t_s": self.time_s(), **self.failures.listing(self.time_s())}
 
     def active_failures(self) -> list[str]:
@@ -293,21 +315,19 @@ class XPlaneSource:
         self._events.append({"kind": "weather", "t_s": self.time_s(), "text": f"weather written to X-Plane ({len(writes)} datarefs)"})
 
     def _weather_writes(self, spec: WeatherSpec) -> list[tuple[str, float]]:
-        return self.link.catalogue.weather_writes(
+        return self._catalogue.weather_writes(
             weather_to_mapping(spec),
             ground_msl_m=float(np.nan_to_num(self._row[self._index["alt_msl_m"]] - self._row[self._index["alt_agl_m"]]))
             if self._index
             else 0.0,
         )
 
-    def weather_state(self) -> dict[str, Any]:
+    def weather_spec(self) -> WeatherSpec:
+        """The weather last written to X-Plane (calm until then)."""
+        return self._weather
+
+    def weather_state(self) -> WireMap:
         return {"weather": weather_to_mapping(self._weather), "storm": None, "gust": None}
-
-    def trigger_gust(self, gust: Any) -> None:
-        raise SimError("X-Plane offers no writable gust: a 1-cosine gust works with our own model only (docs/xplane.md)")
-
-    def place_storm(self, storm: Any) -> None:
-        raise SimError("X-Plane offers no microburst injection: storm cells work with our own model only (docs/xplane.md)")
 
     # --- loading ------------------------------------------------------------------------------
     def _tanks(self) -> list[tuple[str, float, float]]:
@@ -323,7 +343,7 @@ class XPlaneSource:
         return out
 
     def _loading_args(
-        self, payload_kg: dict[str, float] | None, fuel_kg: dict[str, float] | None, cg_x_mac: float | None
+        self, payload_kg: Mapping[str, float] | None, fuel_kg: Mapping[str, float] | None, cg_x_mac: float | None
     ) -> tuple[list[float], float | None]:
         """Fuel for every tank up to the highest one named (the others keep what they hold) and
         the payload; impossible values are refused naming the tank."""
@@ -372,24 +392,24 @@ class XPlaneSource:
         )
 
     def preview_loading(
-        self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None
+        self, *, payload_kg: Mapping[str, float] | None = None, fuel_kg: Mapping[str, float] | None = None, cg_x_mac: float | None = None
     ) -> LoadingCheck:
         fuel, payload = self._loading_args(payload_kg, fuel_kg, cg_x_mac)
         return self._loading_check(fuel, payload)
 
     def set_loading(
-        self, *, payload_kg: dict[str, float] | None = None, fuel_kg: dict[str, float] | None = None, cg_x_mac: float | None = None
+        self, *, payload_kg: Mapping[str, float] | None = None, fuel_kg: Mapping[str, float] | None = None, cg_x_mac: float | None = None
     ) -> LoadingCheck:
         fuel, payload = self._loading_args(payload_kg, fuel_kg, cg_x_mac)
         check = self._loading_check(fuel, payload)
         try:
-            writes = self.link.catalogue.loading_writes(fuel, payload, None)
+            writes = self._catalogue.loading_writes(fuel, payload, None)
         except XPlaneError as exc:
             raise LoadingError(str(exc)) from None
         self._write(writes, "loading")
         return check
 
-    def loading_state(self) -> dict[str, Any]:
+    def loading_state(self) -> WireMap:
         r = dict(zip(self.signal_names, self._row.tolist())) if self._index else {}
         payload = self.link.aux("payload")
         max_mass = self.link.aux("max_mass")
@@ -406,8 +426,11 @@ class XPlaneSource:
             "violations": violations,
         }
 
-    def limits(self) -> dict[str, float]:
+    def limits(self) -> OperatingLimits:
         return {"vne_mps": math.inf, "mmo": math.inf, "stall_alpha_rad": math.inf}
+
+    def link_stats(self) -> WireMap:
+        return self.link.stats()
 
     # --- writes -------------------------------------------------------------------------------
     def _write(self, writes: list[tuple[str, float]], what: str) -> None:
@@ -427,7 +450,7 @@ class XPlaneSource:
         task.add_done_callback(self._pending.discard)
 
     # --- description --------------------------------------------------------------------------
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> WireMap:
         st = self.link.stats()
         return {
             "source": self.kind,
@@ -471,7 +494,10 @@ class XPlaneSource:
         }
 
 
-def _finite_or(v: float, default: Any) -> Any:
+_D = TypeVar("_D", float, None)
+
+
+def _finite_or(v: float, default: _D) -> float | _D:
     return v if math.isfinite(v) else default
 
 

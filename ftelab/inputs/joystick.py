@@ -13,14 +13,60 @@ import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Protocol
 
+from ftelab.daemon import capabilities as cap
+from ftelab.daemon.capabilities import AlarmSink, StateSource
+from ftelab.daemon.controls import Pilot
 from ftelab.inputs.mapping import DEFAULT, DeviceMap, load_mapping
 
-if TYPE_CHECKING:
-    from ftelab.daemon.app import Daemon
-
 log = logging.getLogger(__name__)
+
+
+class Events(Protocol):
+    def emit(self, kind: str, message: str, *, t_s: float | None = None, **data: object) -> object: ...
+
+
+class Toggle(Protocol):
+    def toggle(self) -> str:
+        """Freeze if running, run if frozen."""
+        ...
+
+
+class Cockpit(Protocol):
+    """What a joystick drives in the daemon: the pilot's inputs, the trim of a source that has
+    one, the freeze; and where it reports a device plugged or unplugged."""
+
+    @property
+    def source(self) -> StateSource: ...
+
+    @property
+    def pilot(self) -> Pilot: ...
+
+    @property
+    def clock(self) -> Toggle: ...
+
+    @property
+    def alarms(self) -> AlarmSink: ...
+
+    @property
+    def events(self) -> Events: ...
+
+
+class _Stick(Protocol):
+    """The part of a pygame joystick used here (pygame ships no type information)."""
+
+    def get_instance_id(self) -> int: ...
+
+    def get_name(self) -> str: ...
+
+    def get_numaxes(self) -> int: ...
+
+    def get_axis(self, axis: int) -> float: ...
+
+    def get_numbuttons(self) -> int: ...
+
+    def get_button(self, button: int) -> bool: ...
 
 
 class Backend(Protocol):
@@ -47,7 +93,7 @@ class PygameBackend:
         self._pg = pygame
         pygame.display.init()
         pygame.joystick.init()
-        self._sticks: dict[int, Any] = {}
+        self._sticks: dict[int, _Stick] = {}
         self._scan()
 
     def _scan(self) -> None:
@@ -120,25 +166,25 @@ class JoystickInput:
             return None
         return cls(backend, mappings)
 
-    def _choose(self, daemon: "Daemon") -> None:
+    def _choose(self, daemon: Cockpit) -> None:
         devices = self.backend.devices()
         if self.active is not None and self.active[0] in devices:
             return
         if self.active is not None:
             self.lost = self.active[1]
             self.active = None
-            daemon.raise_alarm("joystick", "critical", f"joystick {self.lost!r} unplugged: holding the last input")
+            daemon.alarms.raise_alarm("joystick", "critical", f"joystick {self.lost!r} unplugged: holding the last input")
         for dev, name in sorted(devices.items()):
             for m in self.mappings:
                 if m.matches(name):
                     self.active = (dev, name, m)
-                    daemon.emit_event("input", f"joystick {name!r} in use", device=name)
+                    daemon.events.emit("input", f"joystick {name!r} in use", device=name)
                     if self.lost is not None:
-                        daemon.clear_alarm("joystick")
+                        daemon.alarms.clear_alarm("joystick")
                         self.lost = None
                     return
 
-    def poll(self, daemon: "Daemon") -> bool:
+    def poll(self, daemon: Cockpit) -> bool:
         """Read the device; returns True when the pilot inputs changed."""
         self.backend.refresh()
         self._choose(daemon)
@@ -149,20 +195,20 @@ class JoystickInput:
         changed = any(abs(values[k] - self._last.get(k, math.nan)) > 1e-4 or k not in self._last for k in values)
         if changed:
             self._last = values
-            daemon.controls.joystick.update(values)
+            daemon.pilot.joystick(values)
         for b in m.buttons:
             pressed = self.backend.button(dev, b.button)
             if b.action == "freeze_toggle" and pressed and not self._buttons.get(b.action):
-                daemon.pacer.running = not daemon.pacer.running
-                daemon.emit_event("input", "freeze toggled from the joystick")
+                daemon.clock.toggle()
+                daemon.events.emit("input", "freeze toggled from the joystick")
             elif b.action in ("trim_nose_up", "trim_nose_down") and pressed:
                 self._trim(daemon, m, up=b.action == "trim_nose_up")
             self._buttons[b.action] = pressed
         return changed
 
-    def _trim(self, daemon: "Daemon", m: DeviceMap, *, up: bool) -> None:
-        sim = getattr(daemon.source, "sim", None)
-        if sim is None:
+    def _trim(self, daemon: Cockpit, m: DeviceMap, *, up: bool) -> None:
+        src = cap.CONTROLS.of(daemon.source)
+        if src is None:
             return
-        step = math.radians(m.trim_rate_dps) * daemon.source.dt * (-1.0 if up else 1.0)  # nose up = trailing edge up
-        sim.set_trim_surfaces(elevator=float(sim._trim_surf[0]) + step)
+        step = math.radians(m.trim_rate_dps) * src.dt * (-1.0 if up else 1.0)  # nose up = trailing edge up
+        src.set_trim_surfaces({"elevator": src.trim_surfaces()["elevator"] + step})

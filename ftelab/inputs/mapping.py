@@ -85,6 +85,7 @@ def load_mapping(path: Path) -> tuple[DeviceMap, ...]:
     for d in top.tables("device"):
         axes = []
         ax_r = d.table("axes")
+        assert ax_r is not None  # a required table: table() raises when it is missing
         for control, a in ax_r.subtables():
             if control not in CONTROLS:
                 ax_r.fail(f"unknown control {control!r}; controls: {', '.join(CONTROLS)}")

@@ -57,3 +57,23 @@ class DaemonProcess:
     def text(self) -> str:
         self._log.flush()
         return self.log.read_text()
+
+
+class FakeXPlaneProcess:
+    """``ftelab xplane-fake`` (the fake X-Plane peer of :mod:`xplane.fake`) in a subprocess."""
+
+    def __init__(self, tmp: Path, version: int, port: int) -> None:
+        self.port = port
+        self._log = open(tmp / f"fake{version}-{port}.log", "a")
+        cmd = [sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port)]
+        self.proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
+        time.sleep(1.5)  # it builds and trims its aircraft before it answers
+
+    def stop(self) -> None:
+        self.proc.terminate()
+        try:
+            self.proc.wait(10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        self._log.close()

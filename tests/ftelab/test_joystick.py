@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from ftelab.daemon.controls import ControlInputs
+from ftelab.daemon.controls import Pilot
+from ftelab.daemon.events import AlarmBoard, EventLog
 from ftelab.inputs.joystick import FakeBackend, JoystickInput
 from ftelab.inputs.mapping import AxisMap, DeviceMap, MappingError, load_mapping
 
@@ -25,28 +26,24 @@ def test_axis_shaping() -> None:
     assert a.shape(float("nan")) == 0.0 and a.shape(7.0) == pytest.approx(1.0)
 
 
-class _Daemon:
-    """The part of the daemon the joystick talks to."""
+class _Cockpit:
+    """The part of the daemon a joystick drives (ftelab.inputs.joystick.Cockpit), with the
+    daemon's own event log, alarm board and pilot inputs."""
 
     def __init__(self) -> None:
-        self.controls = ControlInputs()
-        self.alarms: dict[str, str] = {}
-        self.events: list[str] = []
-
-        class P:
-            running = True
-
-        self.pacer = P()
+        self.events = EventLog(now_s=lambda: 0.0, deliver=lambda e: None)
+        self.alarms = AlarmBoard(self.events, now_s=lambda: 0.0, deliver=lambda a: None)
+        self.pilot = Pilot(None)
         self.source = object()
+        self.toggles = 0
 
-    def raise_alarm(self, alarm_id: str, severity: str, message: str) -> None:
-        self.alarms[alarm_id] = message
+    @property
+    def clock(self) -> "_Cockpit":
+        return self
 
-    def clear_alarm(self, alarm_id: str) -> None:
-        self.alarms.pop(alarm_id, None)
-
-    def emit_event(self, kind: str, message: str, **data: object) -> None:
-        self.events.append(message)
+    def toggle(self) -> str:
+        self.toggles += 1
+        return "frozen"
 
 
 def test_device_drives_the_inputs_and_hot_plug_holds_the_last_input() -> None:
@@ -56,31 +53,31 @@ def test_device_drives_the_inputs_and_hot_plug_holds_the_last_input() -> None:
     backend = FakeBackend(names={7: "Thrustmaster T.16000M"})
     mapping = DeviceMap("t.16000", (AxisMap("stick_pitch", 1, invert=True), AxisMap("throttle", 3)), ())
     js = JoystickInput(backend, (mapping,))
-    d = _Daemon()
-    d.controls.command["stick_pitch"] = -0.9
+    d = _Cockpit()
+    d.pilot.command({"stick_pitch": -0.9})
     backend.axes[(7, 1)] = -0.25
     assert js.poll(d)  # type: ignore[arg-type]
-    values, sources = d.controls.effective()
+    values, sources = d.pilot.inputs.effective()
     assert values["stick_pitch"] == pytest.approx(0.25) and sources["stick_pitch"] == "joystick"
     assert values["throttle"] == pytest.approx(0.5)
     backend.names.clear()
     backend.axes[(7, 1)] = 0.9
     js.poll(d)  # type: ignore[arg-type]
-    assert "joystick" in d.alarms and "unplugged" in d.alarms["joystick"]
-    assert d.controls.effective()[0]["stick_pitch"] == pytest.approx(0.25)
+    assert "unplugged" in (d.alarms.message("joystick") or "")
+    assert d.pilot.inputs.effective()[0]["stick_pitch"] == pytest.approx(0.25)
     backend.names[8] = "Thrustmaster T.16000M"
     backend.axes[(8, 1)] = 0.5
     js.poll(d)  # type: ignore[arg-type]
-    assert "joystick" not in d.alarms
-    assert d.controls.effective()[0]["stick_pitch"] == pytest.approx(-0.5)
+    assert "joystick" not in d.alarms.alarms
+    assert d.pilot.inputs.effective()[0]["stick_pitch"] == pytest.approx(-0.5)
 
 
 def test_unmatched_devices_are_ignored() -> None:
     """Oracle: device selection by name: a device no mapping matches drives nothing."""
     js = JoystickInput(FakeBackend(names={1: "Gamepad"}), (DeviceMap("yoke", (AxisMap("stick_roll", 0),)),))
-    d = _Daemon()
+    d = _Cockpit()
     assert not js.poll(d)  # type: ignore[arg-type]
-    assert d.controls.effective()[1]["stick_roll"] == "trim"
+    assert d.pilot.inputs.effective()[1]["stick_roll"] == "trim"
 
 
 def test_mapping_file(tmp_path: Path) -> None:
