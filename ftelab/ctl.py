@@ -1,8 +1,21 @@
 """``ftelab ctl``: one-shot, scriptable commands to a running daemon.
 
 Exit status: 0 done; 1 the daemon refused (the reason on stderr); 2 usage; 3 no daemon to talk to.
-``--json`` prints one JSON object (or, for ``watch``, one per line).  FTE units on the command
-line (deg, kt, ft where the flag says so); SI on the wire.
+``--json`` prints one JSON object (or, for ``watch``, one per line).
+
+The command line is generated from the daemon's command registry (:mod:`ftelab.daemon.commands`):
+every command declared there appears here, with its arguments, their units, ranges and defaults,
+by these rules (:mod:`ftelab.ctlargs` does the arguments):
+
+* a command sits where its spec's ``ctl`` says: ``trim``; ``snapshot save`` (an action of a
+  group); ``weather --preset NAME`` (another form of ``weather``, chosen by an option);
+* an argument marked positional is given in order (``gust 5 60 w``); the others are options;
+* a number in m, m/s, rad or rad/s is also taken in ft, kt, deg or deg/s (``--alt-ft``,
+  ``--tas-kt``, ``--heading-deg``, ``--turn-rate-dps``), converted to SI here; the wire is SI;
+* a command whose spec says ``keyvalue`` takes its optional arguments as ``KEY=VALUE`` words
+  (``fail engine.1 flameout signal=alt_msl_m value=304.8 for_s=120``).
+
+``watch`` (frames of some signals) and ``raw`` (any command by name, JSON arguments) are ctl's own.
 """
 
 from __future__ import annotations
@@ -13,294 +26,68 @@ import math
 import sys
 from typing import Any
 
-M_PER_FT = 0.3048
-MPS_PER_KT = 1852.0 / 3600.0
+from ftelab import ctlargs
+from ftelab.ctlargs import Usage
+from ftelab.daemon.schema import Role
+
+DEFAULT_WATCH = ["t_s", "alt_msl_m", "tas_mps", "cas_mps", "vs_mps", "theta_rad", "phi_rad", "psi_rad", "alpha_rad", "nz_g"]
 
 
-def add_parser(sub: Any) -> None:
+def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    from ftelab.daemon.commands import REGISTRY
+
     p = sub.add_parser(
-        "ctl", help="send one command to a running daemon", description="Send one command to a running ftelab daemon and print the reply."
+        "ctl",
+        help="send one command to a running daemon",
+        description="Send one command to a running ftelab daemon and print the reply.",
+        epilog=ctlargs.summary(REGISTRY),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--socket", metavar="PATH", help="daemon socket (default: $FTELAB_SOCKET or the runtime directory)")
-    p.add_argument("--json", action="store_true", help="print the reply as JSON")
-    # the same two options after the command name, too (ftelab ctl watch alt_msl_m --json)
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--socket", metavar="PATH", default=argparse.SUPPRESS, help="daemon socket")
-    common.add_argument("--json", action="store_true", default=argparse.SUPPRESS, help="print JSON")
-    c = p.add_subparsers(dest="ctl_command", metavar="COMMAND", required=True)
-
-    def cmd(name: str, help: str) -> argparse.ArgumentParser:  # noqa: A002 - argparse's word
-        return c.add_parser(name, help=help, parents=[common])
-
-    for name, help_ in (
-        ("status", "run state, time, pacing, clients, alarms"), ("catalogue", "what the daemon offers (profile, signals, commands)"),
-        ("freeze", "stop the clock"), ("run", "restart the clock"), ("reset", "back to the initial condition"),
-        ("shutdown", "stop the daemon"),
-    ):  # fmt: skip
-        cmd(name, help_)
-    s = cmd("step", "advance N physics steps while frozen")
-    s.add_argument("n", type=int)
-    s = cmd("time-scale", "simulated seconds per wall second, or 'max'")
-    s.add_argument("scale")
-    s = cmd("trim", "trim now (current speed/altitude unless given)")
-    s.add_argument("--tas-mps", type=float)
-    s.add_argument("--tas-kt", type=float)
-    s.add_argument("--alt-m", type=float)
-    s.add_argument("--alt-ft", type=float)
-    s.add_argument("--gamma-deg", type=float)
-    s.add_argument("--turn-rate-dps", type=float)
-    s.add_argument("--bank-deg", type=float)
-    s = cmd("reposition", "move the aircraft and trim it there")
-    s.add_argument("--tas-mps", type=float)
-    s.add_argument("--tas-kt", type=float)
-    s.add_argument("--alt-m", type=float)
-    s.add_argument("--alt-ft", type=float)
-    s.add_argument("--heading-deg", type=float)
-    s = cmd("snapshot", "save, recall, list or delete named snapshots")
-    s.add_argument("action", choices=("save", "recall", "list", "delete"))
-    s.add_argument("name", nargs="?")
-    s = cmd("loading", "payload per station, fuel per tank, CG position")
-    s.add_argument("--cg-x-mac", type=float, help="CG as a fraction of the MAC")
-    s.add_argument("--fuel", action="append", default=[], metavar="TANK=KG", help="fuel in a tank, kg (repeatable)")
-    s.add_argument("--payload", action="append", default=[], metavar="STATION=KG", help="payload at a station, kg (repeatable)")
-    s.add_argument("--confirm", action="store_true", help="apply even if outside the limits")
-    s.add_argument("--preview", action="store_true", help="only compute mass, CG and violations")
-    s = cmd("controls", "pilot inputs (scripted use)")
-    s.add_argument("--stick-pitch", type=float)
-    s.add_argument("--stick-roll", type=float)
-    s.add_argument("--pedal", type=float)
-    s.add_argument("--throttle", type=float, nargs="+")
-    s.add_argument("--release", action="store_true", help="forget the command inputs")
-    s = cmd("trim-surfaces", "trim (hands-off) deflections, deg")
-    for surf in ("elevator", "aileron", "rudder", "flap"):
-        s.add_argument(f"--{surf}-deg", type=float)
-    s = cmd("manoeuvre", "inject a test input: step, pulse, doublet, 3211, ramp")
-    s.add_argument("control")
-    s.add_argument("shape")
-    s.add_argument("--amplitude-deg", type=float, help="for surfaces")
-    s.add_argument("--amplitude", type=float, help="for throttle and stick inputs")
-    s.add_argument("--width-s", type=float, default=1.0)
-    s.add_argument("--delay-s", type=float, default=0.0)
-    s = cmd("record", "start or stop recording")
-    s.add_argument("action", choices=("start", "stop"))
-    s.add_argument("--path")
-    s.add_argument("--rate-hz", type=float)
-    s = cmd("seek", "jump to a time of a replayed recording")
-    s.add_argument("t_s", type=float)
-    s = cmd("events", "recent events")
-    s.add_argument("--count", type=int, default=20)
-    s = cmd("watch", "print frames of some signals")
+    b = ctlargs.build(p, REGISTRY)
+    s = b.leaf("watch", "print frames of some signals (JSON lines with --json)")
     s.add_argument("signals", nargs="*", metavar="SIGNAL", help="signal names (default: a few flight parameters)")
-    s.add_argument("--count", type=int, help="stop after N frames")
-    s.add_argument("--rate-hz", type=float, default=10.0, help="frame rate (default 10)")
-    s = cmd(
-        "fail",
-        "arm a failure: ID MODE [key=value ...] (docs/failures.md: percent=50, at_s=60, signal=alt_msl_m value=304.8, until_s=300 ...)",
-    )
-    s.add_argument("id")
-    s.add_argument("mode")
-    s.add_argument("params", nargs="*", metavar="KEY=VALUE")
-    s = cmd("failure-clear", "end the failure of ID (or --all)")
-    s.add_argument("id", nargs="?")
-    s.add_argument("--all", action="store_true", help="every active and armed failure")
-    cmd("failures", "armed and active failures")
-    s = cmd("weather", "set the whole weather from a TOML or JSON file (docs/weather.md), or apply a preset with --preset")
-    s.add_argument("file", nargs="?", help="a file holding the weather map (a [weather] table in TOML, or a JSON object)")
-    s.add_argument("--preset", metavar="NAME", help="a bundled or saved preset")
-    s.add_argument("--save", metavar="NAME", help="save the weather now as your preset NAME")
-    s = cmd("gust", "a 1-cosine gust: AMPLITUDE_MPS LENGTH_M AXIS (u, v, w)")
-    s.add_argument("amplitude_mps", type=float)
-    s.add_argument("length_m", type=float)
-    s.add_argument("axis", choices=("u", "v", "w"))
-    s.add_argument("--hold", action="store_true", help="rise and hold instead of up-and-down")
-    s = cmd("raw", "any command by name with JSON arguments")
-    s.add_argument("name")
-    s.add_argument("args", nargs="?", default="{}", help="JSON object")
+    s.add_argument("--count", type=int, metavar="N", help="stop after N frames")
+    s.add_argument("--rate-hz", type=float, default=10.0, metavar="HZ", help="frame rate (default 10)")
+    s = b.leaf("raw", "any command by name with JSON arguments")
+    s.add_argument("name", metavar="COMMAND")
+    s.add_argument("args", nargs="?", default="{}", metavar="JSON", help="a JSON object (default {})")
     p.set_defaults(handler=cmd_ctl)
 
 
-def _pairs(items: list[str], what: str) -> dict[str, float]:
-    out = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        try:
-            if not sep or not name:
-                raise ValueError
-            out[name] = float(value)
-        except ValueError:
-            raise SystemExit(f"ftelab ctl: error: --{what} wants NAME=KG, got {item!r}") from None
-    return out
-
-
-def _first(*values: float | None) -> float | None:
-    for v in values:
-        if v is not None:
-            return v
-    return None
-
-
-def request(a: argparse.Namespace) -> tuple[str, dict[str, Any]]:
+def request(a: argparse.Namespace) -> tuple[str, dict[str, object]]:
     """The command name and wire arguments for the parsed ctl command line."""
-    cmd = a.ctl_command
-    if cmd in ("status", "catalogue", "freeze", "run", "reset", "shutdown"):
-        return cmd, {}
-    if cmd == "step":
-        return "step", {"n": a.n}
-    if cmd == "time-scale":
-        if a.scale == "max":
-            return "time_scale", {"max": True}
-        try:
-            return "time_scale", {"scale": float(a.scale)}
-        except ValueError:
-            raise SystemExit(f"ftelab ctl: error: time-scale wants a number or 'max', got {a.scale!r}") from None
-    if cmd in ("trim", "reposition"):
-        args: dict[str, Any] = {}
-        tas = _first(a.tas_mps, a.tas_kt * MPS_PER_KT if a.tas_kt is not None else None)
-        alt = _first(a.alt_m, a.alt_ft * M_PER_FT if a.alt_ft is not None else None)
-        if tas is not None:
-            args["tas_mps"] = tas
-        if alt is not None:
-            args["alt_m"] = alt
-        if cmd == "reposition":
-            if a.heading_deg is not None:
-                args["heading_rad"] = math.radians(a.heading_deg)
-            return "reposition", args
-        for flag, key in (("gamma_deg", "gamma_rad"), ("bank_deg", "bank_rad")):
-            if getattr(a, flag) is not None:
-                args[key] = math.radians(getattr(a, flag))
-        if a.turn_rate_dps is not None:
-            args["turn_rate_radps"] = math.radians(a.turn_rate_dps)
-        return "trim", args
-    if cmd == "snapshot":
-        if a.action == "list":
-            return "snapshot_list", {}
-        if not a.name:
-            raise SystemExit(f"ftelab ctl: error: snapshot {a.action} needs a NAME")
-        return f"snapshot_{a.action}", {"name": a.name}
-    if cmd == "loading":
-        args = {}
-        if a.cg_x_mac is not None:
-            args["cg_x_mac"] = a.cg_x_mac
-        if a.fuel:
-            args["fuel_kg"] = _pairs(a.fuel, "fuel")
-        if a.payload:
-            args["payload_kg"] = _pairs(a.payload, "payload")
-        if a.confirm:
-            args["confirm"] = True
-        if a.preview:
-            args["preview"] = True
-        return "loading", args
-    if cmd == "controls":
-        args = {k: getattr(a, k) for k in ("stick_pitch", "stick_roll", "pedal") if getattr(a, k) is not None}
-        if a.throttle is not None:
-            args["throttle"] = a.throttle
-        if a.release:
-            args["release"] = True
-        return "controls", args
-    if cmd == "trim-surfaces":
-        return "trim_surfaces", {
-            f"{s}_rad": math.radians(getattr(a, f"{s}_deg"))
-            for s in ("elevator", "aileron", "rudder", "flap")
-            if getattr(a, f"{s}_deg") is not None
-        }
-    if cmd == "manoeuvre":
-        if (a.amplitude_deg is None) == (a.amplitude is None):
-            raise SystemExit("ftelab ctl: error: manoeuvre needs --amplitude-deg (surfaces) or --amplitude (throttle, stick inputs)")
-        amp = math.radians(a.amplitude_deg) if a.amplitude_deg is not None else a.amplitude
-        return "manoeuvre", {"control": a.control, "shape": a.shape, "amplitude": amp, "width_s": a.width_s, "delay_s": a.delay_s}
-    if cmd == "record":
-        args = {}
-        if a.action == "start":
-            if a.path:
-                args["path"] = a.path
-            if a.rate_hz:
-                args["rate_hz"] = a.rate_hz
-        return f"record_{a.action}", args
-    if cmd == "seek":
-        return "seek", {"t_s": a.t_s}
-    if cmd == "events":
-        return "events", {"count": a.count}
-    if cmd == "fail":
-        args: dict[str, Any] = {"id": a.id, "mode": a.mode}
-        for item in a.params:
-            key, sep, value = item.partition("=")
-            if not sep or not key:
-                raise SystemExit(f"ftelab ctl: error: fail parameters are KEY=VALUE, got {item!r}")
-            try:
-                args[key] = int(value) if key == "seed" else float(value)
-            except ValueError:
-                args[key] = value  # signal names, sense
-        return "fail", args
-    if cmd == "failure-clear":
-        if a.all == bool(a.id):
-            raise SystemExit("ftelab ctl: error: give a failure id or --all")
-        return ("failure_clear_all", {}) if a.all else ("failure_clear", {"id": a.id})
-    if cmd == "failures":
-        return "failures", {}
-    if cmd == "weather":
-        if sum(x is not None for x in (a.file, a.preset, a.save)) != 1:
-            raise SystemExit("ftelab ctl: error: give a weather file, --preset NAME or --save NAME")
-        if a.preset:
-            return "weather_preset", {"name": a.preset}
-        if a.save:
-            return "weather_save", {"name": a.save}
-        return "weather", {"weather": _weather_file(a.file)}
-    if cmd == "gust":
-        return "gust", {"amplitude_mps": a.amplitude_mps, "length_m": a.length_m, "axis": a.axis, "shape": "hold" if a.hold else "full"}
-    if cmd == "raw":
+    from ftelab.daemon.commands import REGISTRY
+
+    if a.ctl_spec == "raw":
         try:
             args = json.loads(a.args)
         except json.JSONDecodeError as exc:
-            raise SystemExit(f"ftelab ctl: error: raw arguments are not JSON: {exc}") from None
+            raise Usage(f"raw arguments are not JSON: {exc}") from None
         if not isinstance(args, dict):
-            raise SystemExit("ftelab ctl: error: raw arguments must be a JSON object")
-        return a.name, args
-    raise AssertionError(cmd)
+            raise Usage("raw arguments must be a JSON object")
+        return str(a.name), args
+    return ctlargs.request(a, REGISTRY)
 
 
-def _finite(v: Any) -> Any:
-    """JSON for strict parsers: NaN and infinities (a signal a source does not give) become null."""
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _finite(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_finite(x) for x in v]
-    return v
+def role_for(name: str) -> Role:
+    """The role ctl connects with for a command: the one the registry says it needs."""
+    from ftelab.daemon.commands import REGISTRY
 
-
-def _weather_file(path: str) -> dict[str, Any]:
-    """The weather map in a file: JSON, or TOML with the map at the top or in a [weather] table."""
-    import tomllib
-
-    try:
-        text = open(path, encoding="utf-8").read()
-    except OSError as exc:
-        raise SystemExit(f"ftelab ctl: error: cannot read {path}: {exc}") from None
-    try:
-        data = json.loads(text) if text.lstrip().startswith("{") else tomllib.loads(text)
-    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise SystemExit(f"ftelab ctl: error: {path} is neither a JSON object nor TOML: {exc}") from None
-    if not isinstance(data, dict):
-        raise SystemExit(f"ftelab ctl: error: {path} must hold a map")
-    return data.get("weather", data) if isinstance(data.get("weather", data), dict) else data
-
-
-INSTRUCTOR = {
-    "fail", "failure_clear", "failure_clear_all", "weather", "weather_preset", "weather_save", "gust", "freeze", "run", "reset",
-    "shutdown", "step", "time_scale", "trim", "reposition", "snapshot_save", "snapshot_recall", "snapshot_delete", "loading",
-    "controls", "trim_surfaces", "manoeuvre", "record_start", "record_stop", "seek",
-}  # fmt: skip
-DEFAULT_WATCH = ["t_s", "alt_msl_m", "tas_mps", "cas_mps", "vs_mps", "theta_rad", "phi_rad", "psi_rad", "alpha_rad", "nz_g"]
+    spec = REGISTRY.get(name)
+    return spec.role if spec is not None else "observer"
 
 
 def cmd_ctl(a: argparse.Namespace) -> int:
     from ftelab.client import Client, ClientError, CommandError
 
-    if a.ctl_command == "watch":
-        return _watch(a)
-    name, args = request(a)
-    role = "instructor" if (name in INSTRUCTOR or a.ctl_command == "raw") else "observer"
+    try:
+        if a.ctl_spec == "watch":
+            return _watch(a)
+        name, args = request(a)
+    except Usage as exc:
+        print(f"ftelab ctl: error: {exc}", file=sys.stderr)
+        return 2
+    role = "instructor" if a.ctl_spec == "raw" else role_for(name)
     try:
         with Client.connect(a.socket, role=role, client="ftelab-ctl", timeout=60.0) as c:
             result = c.command(name, **args)
@@ -319,12 +106,23 @@ def cmd_ctl(a: argparse.Namespace) -> int:
     return 0
 
 
+def _finite(v: object) -> object:
+    """JSON for strict parsers: NaN and infinities (a signal a source does not give) become null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _finite(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_finite(x) for x in v]
+    return v
+
+
 def _watch(a: argparse.Namespace) -> int:
     from ftelab.client import Client, ClientError, CommandError
 
-    names = a.signals or DEFAULT_WATCH
+    names: list[str] = list(a.signals) or DEFAULT_WATCH
     if "t_s" not in names:
-        names = ["t_s"] + names
+        names = ["t_s", *names]
     try:
         with Client.connect(a.socket, role="observer", client="ftelab-ctl-watch") as c:
             c.subscribe(frames_hz=a.rate_hz, signals=names)

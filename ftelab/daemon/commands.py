@@ -136,7 +136,15 @@ MANOEUVRE = REGISTRY.command(
     "inject a handling-qualities test input (step, pulse, doublet, 3211, ramp) on a control",
     Arg("control", "string", "which control", required=True, choices=INPUT_CONTROLS, positional=True),
     Arg("shape", "string", "input shape", required=True, choices=INPUT_SHAPES, positional=True),
-    Arg("amplitude", "number", "amplitude (for throttle and the stick inputs: a fraction)", required=True, lo=-2.0, hi=2.0, unit="rad"),
+    Arg(
+        "amplitude",
+        "number",
+        "amplitude (of a surface; of the throttle or a stick input: a fraction, given as rad)",
+        required=True,
+        lo=-2.0,
+        hi=2.0,
+        unit="rad",
+    ),
     Arg("width_s", "number", "one unit of the shape", lo=0.01, hi=600.0, unit="s", default=1.0),
     Arg("delay_s", "number", "start after this delay", lo=0.0, hi=3600.0, unit="s", default=0.0),
     needs=cap.MANOEUVRE,
@@ -251,8 +259,3 @@ STORM = REGISTRY.command(
 
 def catalogue_entries() -> list[dict[str, object]]:
     return [REGISTRY[n].describe() for n in sorted(REGISTRY)]
-
-
-def instructor_commands() -> frozenset[str]:
-    """The commands that need the instructor role."""
-    return frozenset(n for n, s in REGISTRY.items() if s.role == "instructor")

@@ -137,10 +137,6 @@ class Session:
         self._wake.set()
 
     @property
-    def closing(self) -> bool:
-        return self._closing
-
-    @property
     def label(self) -> str:
         return f"{self.client_name or 'client'}@{self.peer}"
 
@@ -156,7 +152,7 @@ class Session:
 
     async def reader_task(self) -> None:
         try:
-            while not self.closing:
+            while not self._closing:
                 timeout = None if self.greeted else HELLO_TIMEOUT_S
                 try:
                     data = await asyncio.wait_for(self.reader.read(65536), timeout)
@@ -165,20 +161,23 @@ class Session:
                     break
                 if not data:
                     break
-                for item in self.decoder.feed(data):
-                    if isinstance(item, wire.WireError):
-                        self._bad(item.code, item.message)
-                        if item.code == wire.TOO_LARGE:
-                            self.close(item.message)
-                    else:
-                        self._handle(item)
-                    if self.closing:  # the message closed it (bye, too large, a bad hello)
-                        break
+                self._feed(data)
         except (ConnectionError, OSError):
             pass
         finally:
             self._closing = True
             self._wake.set()
+
+    def _feed(self, data: bytes) -> None:
+        for item in self.decoder.feed(data):
+            if isinstance(item, wire.WireError):
+                self._bad(item.code, item.message)
+                if item.code == wire.TOO_LARGE:
+                    self.close(item.message)
+            else:
+                self._handle(item)
+            if self._closing:  # the message closed it (bye, too large, a bad hello)
+                return
 
     def _bad(self, code: str, message: str) -> None:
         self.bad_messages += 1

@@ -87,7 +87,7 @@ class VisualStream(cap.Linked, cap.Closing):
         row: dict[str, float] = dict(zip(d.source.signal_names, d.source.current().tolist()))
         if not all(math.isfinite(row.get(k, math.nan)) for k in ("lat_deg", "lon_deg", "alt_msl_m", "psi_rad", "theta_rad", "phi_rad")):
             return
-        surfaces = {k: row[k] for k in ("elevator_rad", "aileron_rad", "rudder_rad", "flap_rad") if k in row}
+        surfaces: dict[str, float] = {k: row[k] for k in ("elevator_rad", "aileron_rad", "rudder_rad", "flap_rad") if k in row}
         self.link.send_pose(
             lat_deg=row["lat_deg"], lon_deg=row["lon_deg"], elev_msl_m=row["alt_msl_m"],
             psi_deg=math.degrees(row["psi_rad"]), theta_deg=math.degrees(row["theta_rad"]), phi_deg=math.degrees(row["phi_rad"]),

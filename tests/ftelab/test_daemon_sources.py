@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from ftelab.client import Client, CommandError
+from ftelab.client import CommandError
 from tests.ftelab.daemon_helpers import DaemonProcess, FakeXPlaneProcess
 from tests.helpers import ROOT
 from xplane.fake import free_port
