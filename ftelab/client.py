@@ -58,7 +58,6 @@ class Client:
         self.welcome: dict[str, Any] = {}
         self.events: collections.deque[dict[str, Any]] = collections.deque(maxlen=1000)
         self.alarms: collections.deque[dict[str, Any]] = collections.deque(maxlen=1000)
-        self.last_frame: dict[str, Any] | None = None
         self.goodbye: str | None = None
 
     @classmethod
@@ -109,9 +108,7 @@ class Client:
 
     def _route(self, msg: dict[str, Any]) -> None:
         kind = msg.get("type")
-        if kind == "frame":
-            self.last_frame = msg
-        elif kind == "event":
+        if kind == "event":
             self.events.append(msg)
         elif kind == "alarm":
             self.alarms.append(msg)

@@ -44,7 +44,7 @@ SI_SUFFIXES = {"m/s": "mps", "m": "m", "rad": "rad", "rad/s": "radps", "s": "s",
 """How a name says its SI unit (``tas_mps``): the base name before it carries the FTE unit instead."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Way:
     """One way of giving an argument on the command line: positional, or an option in a unit."""
 
@@ -75,11 +75,12 @@ def _option(name: str) -> str:
 def ways(arg: Arg) -> list[Way]:
     """How ``arg`` is given: its place, or its option in SI and in the FTE unit."""
     if arg.positional:
-        return [Way(arg, arg.name, None, arg.unit)]
-    out = [Way(arg, arg.name, _option(arg.name), arg.unit)]
+        return [Way(arg=arg, dest=arg.name, flag=None, unit=arg.unit)]
+    out = [Way(arg=arg, dest=arg.name, flag=_option(arg.name), unit=arg.unit)]
     fte = FTE_UNITS.get(arg.unit) if arg.kind == "number" else None
     if fte is not None:
-        out.append(Way(arg, f"{arg.name}__{fte.suffix}", _option(f"{_base(arg)}_{fte.suffix}"), fte.label, fte.si_per_unit))
+        flag = _option(f"{_base(arg)}_{fte.suffix}")
+        out.append(Way(arg=arg, dest=f"{arg.name}__{fte.suffix}", flag=flag, unit=fte.label, si_per_unit=fte.si_per_unit))
     return out
 
 

@@ -82,8 +82,9 @@ class Daemon:
         self.snapshots = SnapshotStore()
         self.recording = Recordings(source, self.events, record_dir=Path(record_dir) if record_dir else Path.cwd() / "recordings")
         self.desk: Desk[Source] = Desk(
-            source, self.clock, self.events, self.alarms, self.pilot, self.snapshots, self.recording, self, self.request_stop
-        )
+            source=source, clock=self.clock, events=self.events, alarms=self.alarms, pilot=self.pilot,
+            snapshots=self.snapshots, recording=self.recording, reports=self, stop=self.request_stop,
+        )  # fmt: skip
         self.stopped_reason: str | None = None
         self.seq = 0
         self._stop = asyncio.Event()

@@ -139,7 +139,7 @@ MANOEUVRE = REGISTRY.command(
     Arg(
         "amplitude",
         "number",
-        "amplitude (of a surface; of the throttle or a stick input: a fraction, given as rad)",
+        "a surface's deflection, or a fraction for the throttle and the stick inputs",
         required=True,
         lo=-2.0,
         hi=2.0,

@@ -34,7 +34,7 @@ class Reports(Protocol):
     def catalogue(self) -> WireMap: ...
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Desk(Generic[S_co]):
     source: S_co
     clock: Clock
@@ -49,7 +49,10 @@ class Desk(Generic[S_co]):
 
     def on(self, source: T) -> Desk[T]:
         """The same desk with the source seen as ``source`` (narrowed to a capability)."""
-        return Desk(source, self.clock, self.events, self.alarms, self.pilot, self.snapshots, self.recording, self.reports, self.stop)
+        return Desk(
+            source=source, clock=self.clock, events=self.events, alarms=self.alarms, pilot=self.pilot,
+            snapshots=self.snapshots, recording=self.recording, reports=self.reports, stop=self.stop,
+        )  # fmt: skip
 
 
 # ---------------------------------------------------------------- the narrow views

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 from typing import Generic, Literal
 
 from ftelab import wire
@@ -45,6 +45,7 @@ class Arg:
     name: str
     kind: Kind
     help: str
+    _: KW_ONLY
     required: bool = False
     lo: float | None = None
     hi: float | None = None
@@ -75,7 +76,7 @@ class Arg:
         return d
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class CommandSpec(Generic[S_co]):
     """A command: name, help, arguments, the role it needs and the source capability it needs."""
 
@@ -122,7 +123,9 @@ class Registry(dict[str, CommandSpec[StateSource]]):
             raise ValueError(f"command {name!r} declared twice")
         if len({a.name for a in args}) != len(args):
             raise ValueError(f"command {name!r} has two arguments of one name")
-        spec = CommandSpec(name, help, tuple(args), role, needs, ctl or (name.replace("_", "-"),), keyvalue)
+        spec = CommandSpec(
+            name=name, help=help, args=tuple(args), role=role, needs=needs, ctl=ctl or (name.replace("_", "-"),), keyvalue=keyvalue
+        )
         self[name] = spec
         return spec
 

@@ -71,9 +71,10 @@ def _sample(arg: dict[str, Any], tmp: Path) -> Any:
     return {}  # mass_map, map
 
 
-def _sweep(d: DaemonProcess, tmp: Path) -> dict[str, list[str]]:
+def _sweep(d: DaemonProcess, tmp: Path, *, shutdown: bool = True) -> tuple[set[str], dict[str, list[str]]]:
     """Every catalogue command (shutdown last, once) with no arguments, its required ones, and
-    all of them; returns the reply codes per command, having checked each against the contract."""
+    all of them; returns the source's capabilities and the reply codes per command, having
+    checked each reply against the contract."""
     seen: dict[str, list[str]] = {}
     problems: list[str] = []
     documented = _documented_codes()
@@ -82,7 +83,7 @@ def _sweep(d: DaemonProcess, tmp: Path) -> dict[str, list[str]]:
         caps = set(cat["capabilities"])
         unavailable = f"not available with the {cat['source']} source"
         commands = sorted(cat["commands"], key=lambda x: (x["name"] == "shutdown", x["name"]))
-        for cmd in commands:
+        for cmd in commands if shutdown else [x for x in commands if x["name"] != "shutdown"]:
             variants = [{}, {a["name"]: _sample(a, tmp) for a in cmd["args"] if a["required"]}]
             variants.append({a["name"]: _sample(a, tmp) for a in cmd["args"]})
             for args in variants[-1:] if cmd["name"] == "shutdown" else variants:
@@ -99,7 +100,7 @@ def _sweep(d: DaemonProcess, tmp: Path) -> dict[str, list[str]]:
                 if cmd["name"] == "time_scale" and "step" in caps:
                     c.command("time_scale", scale=1.0)
     assert not problems, "\n".join(problems)
-    return seen
+    return caps, seen
 
 
 @pytest.fixture(scope="module")
@@ -115,13 +116,32 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return rec
 
 
+ALL = {
+    "step",
+    "seek",
+    "reset",
+    "trim",
+    "reposition",
+    "snapshot",
+    "loading",
+    "controls",
+    "manoeuvre",
+    "failures",
+    "weather",
+    "gust",
+    "storm",
+}
+
+
 def test_every_command_with_our_equations(tmp_path: Path) -> None:
     """Oracle: docs/protocol.md: a command is done or refused with one of the documented error
-    codes (never internal); unavailable exactly for those whose needs the source lacks."""
+    codes (never internal), unavailable exactly for those whose needs the source lacks; our own
+    equations can do everything but seek."""
     d = DaemonProcess(tmp_path, "c310").wait_ready()
     try:
-        seen = _sweep(d, tmp_path)
-        assert seen["weather_save"][-1] == "ok" and seen["trim"][0] == "ok"
+        caps, seen = _sweep(d, tmp_path)
+        assert caps == ALL - {"seek"}
+        assert seen["weather_save"][-1] == "ok" and seen["trim"][0] == "ok" and seen["shutdown"] == ["ok"]
     finally:
         d.stop()
 
@@ -130,20 +150,40 @@ def test_every_command_with_a_replay(tmp_path: Path, recording: Path) -> None:
     """Oracle: docs/protocol.md as above; the replay source has step and seek only."""
     d = DaemonProcess(tmp_path, "--replay", str(recording)).wait_ready()
     try:
-        seen = _sweep(d, tmp_path)
+        caps, seen = _sweep(d, tmp_path)
+        assert caps == {"step", "seek"}
         assert seen["seek"][1] == "ok" and seen["loading"][0] == "unavailable"
     finally:
         d.stop()
 
 
-def test_every_command_with_xplane(tmp_path: Path) -> None:
-    """Oracle: docs/protocol.md as above, with X-Plane (its fake peer) as the source."""
-    port = free_port()
-    fake = FakeXPlaneProcess(tmp_path, 12, port)
-    d = DaemonProcess(tmp_path, "--source", "xplane", "--host", "127.0.0.1", "--port", str(port), "--no-joystick").wait_ready()
+def test_every_command_with_xplane(xplane: tuple[DaemonProcess, Path], tmp_path: Path) -> None:
+    """Oracle: docs/protocol.md as above, with X-Plane (its fake peer) as the source: it takes
+    loading, failures and weather (docs/xplane.md); a gust or a storm cell is unavailable, with
+    the reason."""
+    d, _ = xplane
+    caps, seen = _sweep(d, tmp_path, shutdown=False)
+    assert caps == {"loading", "failures", "weather"}
+    assert seen["freeze"][0] == "unavailable" and seen["weather_get"][0] == "ok" and seen["gust"][0] == "unavailable"
+    with d.client("instructor") as c, pytest.raises(CommandError, match="X-Plane offers no writable gust"):
+        c.command("gust", amplitude_mps=3.0, length_m=40.0, axis="w")
+
+
+@pytest.mark.parametrize("sidecar", ['{"profile": "f16", "units": [1, 2]}', "[1, 2]", "{not json"])
+def test_a_replay_whose_sidecar_is_not_ours(tmp_path: Path, recording: Path, sidecar: str) -> None:
+    """Oracle: README.md's `ftelab daemon --replay` of a recording: the CSV is the recording, its
+    JSON sidecar only says what produced it; a sidecar that is not the map ftelab writes (a
+    profile given by name, a list, broken JSON) leaves the replay working, described without it."""
+    csv = tmp_path / "other.csv"
+    csv.write_text(recording.read_text())
+    csv.with_suffix(".json").write_text(sidecar)
+    d = DaemonProcess(tmp_path, "--replay", str(csv)).wait_ready()
     try:
-        seen = _sweep(d, tmp_path)
-        assert seen["freeze"][0] == "unavailable" and seen["weather_get"][0] == "ok"
+        with d.client("instructor") as c:
+            status = c.command("status")
+            assert status["source"] == "replay" and str(csv) in status["description"]
+            assert c.welcome["catalogue"]["profile"] == {}
+            c.command("record_start", path=str(tmp_path / "again.csv"))
+            c.command("record_stop")
     finally:
         d.stop()
-        fake.stop()
