@@ -1,4 +1,5 @@
-"""The daemon: lifecycle, the paced physics loop, publishing, commands, events and alarms."""
+"""The daemon: the executive that wires a source to the daemon's services in one place; its
+lifecycle, the paced physics loop, publishing frames, running commands."""
 
 from __future__ import annotations
 
@@ -7,8 +8,6 @@ import logging
 import os
 import secrets
 import signal
-import socket
-import struct
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -19,19 +18,19 @@ import numpy as np
 from ftelab import __version__, wire
 from ftelab.daemon import capabilities as cap
 from ftelab.daemon import commands, dispatch
-from ftelab.daemon.capabilities import EventSource, Limited, Linked, Source, Stepping, WireMap
+from ftelab.daemon.capabilities import EventSource, Linked, Source, Stepping, WireMap
 from ftelab.daemon.clock import STOPPED, Clock
 from ftelab.daemon.context import Desk
 from ftelab.daemon.controls import INPUTS, Pilot
 from ftelab.daemon.events import Alarm, AlarmBoard, Event, EventLog
+from ftelab.daemon.listen import is_ours, peer_uid, prepare_socket
 from ftelab.daemon.pacing import Pacer
 from ftelab.daemon.recorder import Recordings
 from ftelab.daemon.session import Session
 from ftelab.daemon.snapshots import SnapshotStore
 from ftelab.daemon.sources import SourceStopped
-from ftelab.paths import ensure_private_dir
+from ftelab.daemon.watchdogs import LimitWatch, PacingWatch, Watched
 from sim_core.errors import SimError
-from sim_core.units import DEG_PER_RAD, MPS_PER_KT
 
 if TYPE_CHECKING:
     from ftelab.inputs.joystick import JoystickInput
@@ -39,10 +38,6 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 MAX_STEPS_PER_SLICE = 2400  # as-fast-as-possible mode: physics steps between yields to the event loop
-
-
-class StartupError(Exception):
-    """The daemon cannot start (socket owned by another daemon, bad directory, ...)."""
 
 
 class Peer(cap.Linked, cap.Closing, Protocol):
@@ -72,11 +67,12 @@ class Daemon:
         self.capabilities = cap.capabilities_of(source)
         self._produce = _producer(source)
         self._event_source = source if isinstance(source, EventSource) else None
-        self._limited = source if isinstance(source, Limited) else None
         self.sessions: set[Session] = set()
         self.pacer = Pacer(source.dt)
         self.events = EventLog(now_s=source.time_s, deliver=self._deliver_event)
         self.alarms = AlarmBoard(self.events, now_s=source.time_s, deliver=self._deliver_alarm)
+        self._pacing_watch = PacingWatch(self.pacer, self.alarms)
+        self._limit_watch = LimitWatch(source, self.alarms, self.events) if isinstance(source, Watched) else None
         self.clock = Clock(self.pacer, self.alarms, wall_s=self._wall_s, advance=self._advance, publish=self._request_frames)
         self.pilot = Pilot(cap.CONTROLS.of(source))
         self.snapshots = SnapshotStore()
@@ -97,19 +93,7 @@ class Daemon:
     # ================================================================ lifecycle
     def prepare_socket(self) -> None:
         """Refuse if a live daemon owns the socket; remove a stale one."""
-        ensure_private_dir(self.socket_path.parent)
-        if self.socket_path.exists() or self.socket_path.is_symlink():
-            probe = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-            probe.settimeout(1.0)
-            try:
-                probe.connect(str(self.socket_path))
-            except (ConnectionRefusedError, FileNotFoundError, socket.timeout, OSError):
-                log.info("removing stale socket %s", self.socket_path)
-                self.socket_path.unlink(missing_ok=True)
-            else:
-                raise StartupError(f"another ftelab daemon is running on {self.socket_path} (stop it, or use --socket)")
-            finally:
-                probe.close()
+        prepare_socket(self.socket_path)
 
     async def serve(self) -> int:
         """Run until SIGTERM/SIGINT or a shutdown command; returns the exit status."""
@@ -178,13 +162,8 @@ class Daemon:
 
     # ================================================================ connections
     async def _accept_unix(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
-        sock = writer.get_extra_info("socket")
-        try:
-            creds = sock.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
-            _pid, uid, _gid = struct.unpack("3i", creds)
-        except (OSError, AttributeError):
-            uid = -1
-        if uid != os.getuid():
+        uid = peer_uid(writer)
+        if not is_ours(uid):
             log.warning("refused a connection from uid %s", uid)
             writer.close()
             return
@@ -272,56 +251,13 @@ class Daemon:
         if self.recording.active is not None:
             self.recording.active.maybe_write()
         self._publish(now)
-        self._check_pacing_alarm()
-        if now - self._limits_checked > 0.1:
-            self._limits_checked = now
-            self._check_limits()
-
-    _limits_checked = 0.0
-
-    def _check_limits(self) -> None:
-        """Alarms while the aircraft is beyond its profile's Vne, Mmo or stall angle."""
-        if self._limited is None:
-            return
-        lim = self._limited.limits()
-        s = dict(zip(self.source.signal_names, self.source.current().tolist()))
-        checks = (
-            (
-                "overspeed",
-                s["cas_mps"] > lim["vne_mps"],
-                f"CAS {s['cas_mps'] / MPS_PER_KT:.0f} kt above Vne {lim['vne_mps'] / MPS_PER_KT:.0f} kt",
-            ),
-            ("mach", s["mach"] > lim["mmo"], f"Mach {s['mach']:.2f} above Mmo {lim['mmo']:.2f}"),
-            (
-                "stall",
-                s["alpha_rad"] > lim["stall_alpha_rad"],
-                f"angle of attack {s['alpha_rad'] * DEG_PER_RAD:.1f} deg beyond "
-                f"the stall angle {lim['stall_alpha_rad'] * DEG_PER_RAD:.1f} deg",
-            ),
-        )
-        for alarm_id, exceeded, message in checks:
-            if exceeded and alarm_id not in self.alarms.alarms:
-                self.alarms.raise_alarm(alarm_id, "warning", message)
-                self.events.emit("limit", message)
-            elif not exceeded and alarm_id in self.alarms.alarms:
-                self.alarms.clear_alarm(alarm_id)
+        self._pacing_watch.check()
+        if self._limit_watch is not None:
+            self._limit_watch.check(now)
 
     def _poll_inputs(self) -> None:
         if self.joystick is not None and self.joystick.poll(self.desk):
             self.pilot.apply()
-
-    _overruns_seen = 0
-    _pacing_alarm_since = 0.0
-
-    def _check_pacing_alarm(self) -> None:
-        o = self.pacer.stats.overruns
-        if o > self._overruns_seen:
-            self._overruns_seen = o
-            self._pacing_alarm_since = time.monotonic()
-            if "pacing" not in self.alarms.alarms:
-                self.alarms.raise_alarm("pacing", "warning", f"frame overrun: the loop fell behind wall time ({o} so far)")
-        elif "pacing" in self.alarms.alarms and time.monotonic() - self._pacing_alarm_since > 5.0:
-            self.alarms.clear_alarm("pacing")
 
     # ================================================================ publishing
     def _request_frames(self) -> None:

@@ -43,6 +43,16 @@ stale): ``kind``, ``t_s`` (the simulated time it happened at), ``text`` (for peo
 (a failure's map under ``failure``); the daemon publishes it as an event."""
 
 
+class PilotInputs(TypedDict, total=False):
+    """Pilot inputs, -1..1 (pull, right, right pedal positive); the throttle lever 0..1, one for
+    every engine or one per engine."""
+
+    stick_pitch: float
+    stick_roll: float
+    pedal: float
+    throttle: float | Sequence[float]
+
+
 class OperatingLimits(TypedDict):
     """The limits the daemon watches (alarms while the aircraft is beyond them)."""
 
@@ -155,16 +165,8 @@ class Controls(StateSource, Protocol):
 
     n_engines: int
 
-    def set_inputs(
-        self,
-        *,
-        stick_pitch: float | None = None,
-        stick_roll: float | None = None,
-        pedal: float | None = None,
-        throttle: float | Sequence[float] | None = None,
-    ) -> None:
-        """Set the pilot inputs given (-1..1; the throttle 0..1, one lever for every engine or one
-        per engine); the others keep their values."""
+    def set_inputs(self, inputs: PilotInputs) -> None:
+        """Set the pilot inputs given; the others keep their values."""
         ...
 
     def trim_surfaces(self) -> dict[str, float]:

@@ -52,7 +52,8 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
 
 def cmd_daemon(args: argparse.Namespace) -> int:
     from ftelab.daemon import handlers  # noqa: F401 - registers the commands
-    from ftelab.daemon.app import Daemon, StartupError
+    from ftelab.daemon.app import Daemon
+    from ftelab.daemon.listen import StartupError
     from ftelab.daemon.sources import EngineSource, ReplaySource
     from ftelab.paths import PathError, socket_path
     from ftelab.warmup import ensure_compiled

@@ -31,7 +31,8 @@ CROSSING_SIGNALS = ("alt_msl_m", "alt_agl_m", "cas_mps", "tas_mps", "alpha_rad",
 # ---------------------------------------------------------------- observation
 STATUS = REGISTRY.command(
     "status",
-    "run state, time, pacing, recording, clients, alarms, snapshots, loading (payload per station, fuel per tank, mass, CG)",
+    "run state, time, pacing, recording, clients, alarms, snapshots; loading (payload per station, fuel per tank, mass, CG), "
+    "failures and weather (null with a source that has none)",
     role="observer",
     needs=cap.ANY_SOURCE,
 )

@@ -55,6 +55,20 @@ class Desk(Generic[S_co]):
         )  # fmt: skip
 
 
+class Surroundings(Protocol):
+    """The daemon as the things around it see it (a client's session, the visual stream): the
+    state, and where to say what happens."""
+
+    @property
+    def source(self) -> StateSource: ...
+
+    @property
+    def events(self) -> EventLog: ...
+
+    @property
+    def alarms(self) -> AlarmBoard: ...
+
+
 # ---------------------------------------------------------------- the narrow views
 class OnSource(Protocol[S_co]):
     @property

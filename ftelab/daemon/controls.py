@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from ftelab.daemon.capabilities import Controls
+from ftelab.daemon.capabilities import Controls, PilotInputs
 
 INPUTS = ("stick_pitch", "stick_roll", "pedal", "throttle")
 
@@ -74,9 +74,11 @@ class Pilot:
         values, self.sources = self.inputs.effective()
         if self._source is None:
             return
-        pilot = {k: v for k, v in values.items() if k != "throttle" and isinstance(v, float)}
-        thr = values.get("throttle")
-        throttle = None if thr is None else (thr[0] if isinstance(thr, list) and len(thr) == 1 else thr)
-        self._source.set_inputs(
-            stick_pitch=pilot.get("stick_pitch"), stick_roll=pilot.get("stick_roll"), pedal=pilot.get("pedal"), throttle=throttle
-        )
+        inputs: PilotInputs = {}
+        for k in ("stick_pitch", "stick_roll", "pedal"):
+            if isinstance(v := values.get(k), float):
+                inputs[k] = v
+        if (thr := values.get("throttle")) is not None:
+            inputs["throttle"] = thr[0] if isinstance(thr, list) and len(thr) == 1 else thr
+        if inputs:
+            self._source.set_inputs(inputs)

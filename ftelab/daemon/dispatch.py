@@ -10,13 +10,15 @@ arguments (``bad_args``), in that order; then the handler runs.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from typing import Protocol
 
 from ftelab import wire
 from ftelab.daemon.capabilities import StateSource, T_source, WireMap
 from ftelab.daemon.context import Desk
 from ftelab.daemon.schema import Args, CommandError, CommandSpec, Registry, Role, validate
+from sim_core.errors import SimError
 
 
 class Bound(Protocol):
@@ -24,6 +26,15 @@ class Bound(Protocol):
 
 
 HANDLERS: dict[str, Bound] = {}
+
+
+@contextmanager
+def refusing(code: str, error: type[SimError] = SimError) -> Iterator[None]:
+    """The engine's refusal (``error``, having changed nothing) as the command's, with ``code``."""
+    try:
+        yield
+    except error as exc:
+        raise CommandError(code, str(exc)) from None
 
 
 def unavailable(spec: CommandSpec[StateSource], source: StateSource) -> CommandError:

@@ -27,11 +27,11 @@ from ftelab.daemon.context import (
     WithSnapshots,
     WithStop,
 )  # fmt: skip
-from ftelab.daemon.dispatch import on_desk, on_source
+from ftelab.daemon.dispatch import on_desk, on_source, refusing
 from ftelab.daemon.schema import Args, CommandError
 from ftelab.daemon.snapshots import Saved
 from sim_core.analysis.trim import TrimTarget
-from sim_core.errors import LoadingError, SimError, TrimError
+from sim_core.errors import LoadingError, TrimError
 
 
 def current(source: StateSource) -> dict[str, float]:
@@ -107,10 +107,8 @@ def reset(d: Jump[Resetting], a: Args) -> WireMap:
 
 
 def _trim(d: Jump[Trimming], target: TrimTarget) -> WireMap:
-    try:
+    with refusing(wire.TRIM_FAILED, TrimError):
         res = d.source.trim(target)
-    except TrimError as exc:
-        raise CommandError(wire.TRIM_FAILED, str(exc)) from None
     _jumped(d)
     return res.as_dict()
 
@@ -174,10 +172,8 @@ def loading(d: LoadingDesk, a: Args) -> WireMap:
     payload, fuel, cg = a.masses("payload_kg"), a.masses("fuel_kg"), a.get_number("cg_x_mac")
     if payload is None and fuel is None and cg is None:
         raise CommandError(wire.BAD_ARGS, "loading: give payload_kg, fuel_kg or cg_x_mac")
-    try:
+    with refusing(wire.BAD_ARGS, LoadingError):
         check = d.source.preview_loading(payload_kg=payload, fuel_kg=fuel, cg_x_mac=cg)
-    except LoadingError as exc:
-        raise CommandError(wire.BAD_ARGS, str(exc)) from None
     violations = list(check.violations)
     result: WireMap = {"mass_kg": check.mass_kg, "cg_x_mac": check.cg_x_mac, "fuel_kg": check.fuel_kg, "violations": violations}
     if a.flag("preview"):
@@ -202,7 +198,7 @@ def controls(d: PilotDesk, a: Args) -> WireMap:
         raise CommandError(wire.BAD_ARGS, f"controls: throttle needs 1 or {n_eng} values, got {len(throttle)}")
     if a.flag("release"):
         d.pilot.release()
-        d.source.set_inputs(stick_pitch=0.0, stick_roll=0.0, pedal=0.0)
+        d.source.set_inputs({"stick_pitch": 0.0, "stick_roll": 0.0, "pedal": 0.0})
     given: dict[str, float | list[float]] = {k: v for k in ("stick_pitch", "stick_roll", "pedal") if (v := a.get_number(k)) is not None}
     if throttle is not None:
         given["throttle"] = throttle
@@ -217,21 +213,17 @@ def trim_surfaces(src: Controls, a: Args) -> WireMap:
     given = {s: v for s in c.SURFACES if (v := a.get_number(f"{s}_rad")) is not None}
     if not given:
         raise CommandError(wire.BAD_ARGS, "trim_surfaces: give at least one of elevator_rad, aileron_rad, rudder_rad, flap_rad")
-    try:
+    with refusing(wire.BAD_ARGS):
         trims = src.set_trim_surfaces(given)
-    except SimError as exc:
-        raise CommandError(wire.BAD_ARGS, str(exc)) from None
     return {f"{s}_rad": v for s, v in trims.items()}
 
 
 @on_source(c.MANOEUVRE)
 def manoeuvre(src: Manoeuvres, a: Args) -> WireMap:
-    try:
+    with refusing(wire.BAD_ARGS):
         si = src.inject_input(
             a.string("control"), a.string("shape"), a.number("amplitude"), width_s=a.number("width_s"), delay_s=a.number("delay_s")
         )
-    except SimError as exc:
-        raise CommandError(wire.BAD_ARGS, str(exc)) from None
     return {"control": si.control, "shape": si.shape, "amplitude": si.amplitude, "width_s": si.width_s, "starts_at_t_s": si.start_s}
 
 

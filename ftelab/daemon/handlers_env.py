@@ -13,7 +13,7 @@ import math
 from ftelab import wire
 from ftelab.daemon import commands as c
 from ftelab.daemon.capabilities import Failures, Gusts, Storms, Weather, WireMap
-from ftelab.daemon.dispatch import on_source
+from ftelab.daemon.dispatch import on_source, refusing
 from ftelab.daemon.handlers import current
 from ftelab.daemon.schema import Args, CommandError
 from ftelab.paths import user_weather_presets
@@ -23,25 +23,17 @@ from sim_core.environment.weather import WeatherSpec, load_presets, presets, sav
 from sim_core.errors import SimError
 
 
-def _bad(exc: SimError) -> CommandError:
-    return CommandError(wire.BAD_ARGS, str(exc))
-
-
 # ---------------------------------------------------------------- failures
 @on_source(c.FAIL)
 def fail(src: Failures, a: Args) -> WireMap:
-    try:
+    with refusing(wire.BAD_ARGS):
         return src.fail(a.given())
-    except SimError as exc:
-        raise _bad(exc) from None
 
 
 @on_source(c.FAILURE_CLEAR)
 def failure_clear(src: Failures, a: Args) -> WireMap:
-    try:
+    with refusing(wire.NOT_FOUND):
         return src.clear_failure(a.string("id"))
-    except SimError as exc:
-        raise CommandError(wire.NOT_FOUND, str(exc)) from None
 
 
 @on_source(c.FAILURE_CLEAR_ALL)
@@ -51,10 +43,8 @@ def failure_clear_all(src: Failures, a: Args) -> WireMap:
 
 @on_source(c.FAILURE_DISARM)
 def failure_disarm(src: Failures, a: Args) -> WireMap:
-    try:
+    with refusing(wire.NOT_FOUND):
         return src.disarm_failure(a.integer("uid"))
-    except SimError as exc:
-        raise CommandError(wire.NOT_FOUND, str(exc)) from None
 
 
 @on_source(c.FAILURES)
@@ -77,10 +67,8 @@ def _presets() -> dict[str, WeatherSpec]:
 
 @on_source(c.WEATHER)
 def weather(src: Weather, a: Args) -> WireMap:
-    try:
+    with refusing(wire.BAD_ARGS):
         spec = weather_from_mapping(a.mapping("weather"), "weather")
-    except SimError as exc:
-        raise _bad(exc) from None
     if a.flag("preview"):
         return {"weather": weather_to_mapping(spec), "applied": False}
     src.set_weather(spec)
@@ -130,10 +118,8 @@ def gust(src: Gusts, a: Args) -> WireMap:
     missing = [k for k in ("amplitude_mps", "length_m", "axis") if k not in a]
     if missing:
         raise CommandError(wire.BAD_ARGS, f"gust: missing argument(s) {', '.join(missing)} (or clear = true)")
-    try:
+    with refusing(wire.BAD_ARGS):
         g = CosineGust(a.number("amplitude_mps"), a.number("length_m"), _AXES[a.string("axis")], _SHAPES[a.string("shape")])
-    except SimError as exc:
-        raise _bad(exc) from None
     src.trigger_gust(g)
     return {"amplitude_mps": g.amplitude_mps, "length_m": g.length_m, "axis": g.axis, "shape": g.shape}
 
@@ -154,9 +140,7 @@ def storm(src: Storms, a: Args) -> WireMap:
         ahead = a.number("ahead_m")
         north = s["north_m"] + ahead * math.cos(s["track_rad"])
         east = s["east_m"] + ahead * math.sin(s["track_rad"])
-    try:
+    with refusing(wire.BAD_ARGS):
         m = Microburst(north, east, a.number("radius_m"), a.number("u_max_mps"), a.number("z_star_m"), a.number("eps_m"))
-    except SimError as exc:
-        raise _bad(exc) from None
     src.place_storm(m)
     return {"storm": {"north_m": m.north_m, "east_m": m.east_m, "radius_m": m.radius_m, "u_max_mps": m.u_max_mps}}

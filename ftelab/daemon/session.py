@@ -16,8 +16,8 @@ from collections.abc import Mapping
 from typing import Protocol
 
 from ftelab import wire
-from ftelab.daemon.capabilities import StateSource, WireMap
-from ftelab.daemon.events import AlarmBoard, EventLog
+from ftelab.daemon.capabilities import WireMap
+from ftelab.daemon.context import Surroundings
 from ftelab.daemon.schema import Role
 
 log = logging.getLogger(__name__)
@@ -29,20 +29,11 @@ MAX_BAD_MESSAGES = 50
 HELLO_TIMEOUT_S = 10.0
 
 
-class Host(Protocol):
+class Host(Surroundings, Protocol):
     """What a session needs of the daemon."""
 
     @property
     def tcp_token(self) -> str | None: ...
-
-    @property
-    def source(self) -> StateSource: ...
-
-    @property
-    def events(self) -> EventLog: ...
-
-    @property
-    def alarms(self) -> AlarmBoard: ...
 
     def execute(self, session: "Session", name: str, args: Mapping[str, object], command_id: int) -> WireMap: ...
 

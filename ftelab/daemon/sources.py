@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ftelab.daemon import capabilities as cap
-from ftelab.daemon.capabilities import OperatingLimits, SourceEvent, WireMap
+from ftelab.daemon.capabilities import OperatingLimits, PilotInputs, SourceEvent, WireMap
 from sim_core.aircraft.loading import LoadingCheck
 from sim_core.analysis.trim import TrimResult, TrimTarget
 from sim_core.environment.gust import CosineGust
@@ -128,18 +128,11 @@ class EngineSource(
         return {**self.sim.current_loading(), "mass_kg": check.mass_kg, "cg_x_mac": check.cg_x_mac, "violations": list(check.violations)}
 
     # --- pilot inputs and test inputs ---------------------------------------------------------
-    def set_inputs(
-        self,
-        *,
-        stick_pitch: float | None = None,
-        stick_roll: float | None = None,
-        pedal: float | None = None,
-        throttle: float | Sequence[float] | None = None,
-    ) -> None:
-        if stick_pitch is not None or stick_roll is not None or pedal is not None:
-            self.sim.set_pilot(stick_pitch=stick_pitch, stick_roll=stick_roll, pedal=pedal)
-        if throttle is not None:
-            self.sim.set_throttle(throttle)
+    def set_inputs(self, inputs: PilotInputs) -> None:
+        if "stick_pitch" in inputs or "stick_roll" in inputs or "pedal" in inputs:
+            self.sim.set_pilot(stick_pitch=inputs.get("stick_pitch"), stick_roll=inputs.get("stick_roll"), pedal=inputs.get("pedal"))
+        if "throttle" in inputs:
+            self.sim.set_throttle(inputs["throttle"])
         self.refresh()
 
     def trim_surfaces(self) -> dict[str, float]:

@@ -13,26 +13,12 @@ import asyncio
 import logging
 import math
 import time
-from typing import Protocol
 
 from ftelab.daemon import capabilities as cap
-from ftelab.daemon.capabilities import StateSource, WireMap
-from ftelab.daemon.events import AlarmBoard, EventLog
+from ftelab.daemon.capabilities import WireMap
+from ftelab.daemon.context import Surroundings
 
 log = logging.getLogger("ftelab.daemon.visual")
-
-
-class Stage(Protocol):
-    """What the visual stream needs of the daemon: the state to show, where to say how it goes."""
-
-    @property
-    def source(self) -> StateSource: ...
-
-    @property
-    def events(self) -> EventLog: ...
-
-    @property
-    def alarms(self) -> AlarmBoard: ...
 
 
 class VisualStream(cap.Linked, cap.Closing):
@@ -44,7 +30,7 @@ class VisualStream(cap.Linked, cap.Closing):
         self.rate_hz = rate_hz
         self.link = XPlaneLink(host=host, port=port, version=version, signals=("t_s",), n_engines=1, rate_hz=5.0, on_event=self._on_event)
         self._task: asyncio.Task[None] | None = None
-        self._daemon: Stage | None = None
+        self._daemon: Surroundings | None = None
         self.sent = 0
         self.send_times: list[float] = []
 
@@ -57,7 +43,7 @@ class VisualStream(cap.Linked, cap.Closing):
             elif "xplane_link" in d.alarms.alarms and "link up" in message:
                 d.alarms.clear_alarm("xplane_link")
 
-    async def start(self, daemon: Stage, timeout_s: float = 10.0) -> None:
+    async def start(self, daemon: Surroundings, timeout_s: float = 10.0) -> None:
         self._daemon = daemon
         await self.link.start(timeout_s=timeout_s)
         self.link.start_visual()

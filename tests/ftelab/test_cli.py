@@ -12,7 +12,7 @@ from tests.helpers import ftelab, read_csv
 
 
 def test_help_lists_the_commands() -> None:
-    """Oracle: the CLI contract of design.md: --help lists the commands."""
+    """Oracle: the CLI contract (README.md's tour, `ftelab --help` lists all): --help lists the commands."""
     out = ftelab("--help").stdout
     for cmd in ("run", "trim", "profiles"):
         assert cmd in out

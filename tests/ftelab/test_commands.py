@@ -91,3 +91,12 @@ def test_capabilities_come_from_the_types() -> None:
     assert names(XPlaneSource) == {"loading", "failures", "weather"}
     needs = {s.needs.name for s in REGISTRY.values()} - {""}
     assert needs <= {c.name for c in cap.CAPABILITIES}
+
+
+def test_the_protocol_document_lists_the_registry() -> None:
+    """Oracle: docs/protocol.md is the protocol's specification: its commands section is what the
+    registry declares (python -m ftelab.daemon.protocol_doc writes it)."""
+    from ftelab.daemon.protocol_doc import BEGIN, END, commands_markdown
+
+    text = (ROOT / "docs" / "protocol.md").read_text()
+    assert text[text.index(BEGIN) : text.index(END) + len(END)] == commands_markdown()

@@ -26,7 +26,7 @@ def ctl(d: DaemonProcess, *args: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_freeze_snapshot_loading_watch(daemon: DaemonProcess) -> None:
-    """Oracle: the CLI contract of design.md: one-shot commands, --json output, exit 0 on success
+    """Oracle: the CLI contract of ftelab/ctl.py and README.md: one-shot commands, --json output, exit 0 on success
     and non-zero with the daemon's reason on a refusal; watch prints N frames as JSON lines."""
     assert ctl(daemon, "freeze").returncode == 0
     out = json.loads(ctl(daemon, "--json", "status").stdout)

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ftelab.daemon.controls import Pilot
 from ftelab.daemon.events import AlarmBoard, EventLog
 from ftelab.inputs.joystick import FakeBackend, JoystickInput
-from ftelab.inputs.mapping import AxisMap, DeviceMap, MappingError, load_mapping
+from ftelab.inputs.mapping import AxisMap, ButtonMap, DeviceMap, MappingError, load_mapping
 
 
 def test_axis_shaping() -> None:
@@ -78,6 +80,63 @@ def test_unmatched_devices_are_ignored() -> None:
     d = _Cockpit()
     assert not js.poll(d)  # type: ignore[arg-type]
     assert d.pilot.inputs.effective()[1]["stick_roll"] == "trim"
+
+
+class _Trimmed:
+    """A source with the controls capability (ftelab.daemon.capabilities.Controls): it keeps the
+    trim it is given."""
+
+    kind = "engine"
+    dt = 0.01
+    signal_names = ("t_s",)
+    reasons: dict[str, str] = {}
+    n_engines = 1
+
+    def __init__(self) -> None:
+        self.trims = {"elevator": 0.0, "aileron": 0.0, "rudder": 0.0, "flap": 0.0}
+
+    def current(self) -> np.ndarray:
+        return np.zeros(1)
+
+    def time_s(self) -> float:
+        return 0.0
+
+    def describe(self) -> dict[str, object]:
+        return {}
+
+    def set_inputs(self, inputs: dict[str, object]) -> None:
+        pass
+
+    def trim_surfaces(self) -> dict[str, float]:
+        return dict(self.trims)
+
+    def set_trim_surfaces(self, deflections_rad: dict[str, float]) -> dict[str, float]:
+        self.trims.update(deflections_rad)
+        return dict(self.trims)
+
+
+def test_buttons_trim_and_toggle_the_freeze() -> None:
+    """Oracle: docs/joystick.md: while a trim button is held the elevator trim moves at
+    trim_rate_dps (nose up = trailing edge up, negative; 10 ticks of 0.01 s at 2 deg/s: -0.2 deg),
+    and freeze_toggle toggles once per press, not once per tick held."""
+    backend = FakeBackend(names={1: "Saitek Pro Flight Yoke"})
+    js = JoystickInput(backend, (DeviceMap("saitek", (), (ButtonMap("trim_nose_up", 2), ButtonMap("freeze_toggle", 3)), 2.0),))
+    d = _Cockpit()
+    d.source = _Trimmed()  # type: ignore[assignment]
+    backend.buttons[(1, 2)] = True
+    for _ in range(10):
+        js.poll(d)  # type: ignore[arg-type]
+    assert d.source.trims["elevator"] == pytest.approx(math.radians(-0.2))  # type: ignore[attr-defined]
+    backend.buttons[(1, 2)] = False
+    backend.buttons[(1, 3)] = True
+    for _ in range(5):
+        js.poll(d)  # type: ignore[arg-type]
+    assert d.toggles == 1
+    backend.buttons[(1, 3)] = False
+    js.poll(d)  # type: ignore[arg-type]
+    backend.buttons[(1, 3)] = True
+    js.poll(d)  # type: ignore[arg-type]
+    assert d.toggles == 2 and d.source.trims["elevator"] == pytest.approx(math.radians(-0.2))  # type: ignore[attr-defined]
 
 
 def test_mapping_file(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ from ftelab import console_cli
 
 
 def test_main_job_starts_a_daemon_and_stops_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Oracle: the CLI contract of design.md: plain ``ftelab`` starts a daemon on the default
+    """Oracle: the CLI contract of README.md (make run, plain ``ftelab``): it starts a daemon on the default
     aircraft when none answers, and the daemon it started goes away cleanly (exit 0, no socket)."""
     monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path))
     sock = tmp_path / "d.sock"
