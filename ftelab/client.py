@@ -11,11 +11,12 @@ import collections
 import itertools
 import socket
 import time
+from collections.abc import AsyncIterator, Callable, Iterator
 from pathlib import Path
-from typing import Any, AsyncIterator, Iterator
 
 from ftelab import wire
 from ftelab.paths import default_socket
+from ftelab.wire import Message
 
 
 class ClientError(Exception):
@@ -31,14 +32,14 @@ class CommandError(ClientError):
         self.message = message
 
 
-def _hello(role: str, client: str, token: str | None) -> dict[str, Any]:
-    msg: dict[str, Any] = {"type": "hello", "protocol": wire.PROTOCOL_VERSION, "role": role, "client": client}
+def _hello(role: str, client: str, token: str | None) -> Message:
+    msg: Message = {"type": "hello", "protocol": wire.PROTOCOL_VERSION, "role": role, "client": client}
     if token is not None:
         msg["token"] = token
     return msg
 
 
-def _raise_for(reply: dict[str, Any]) -> dict[str, Any]:
+def _raise_for(reply: Message) -> Message:
     if reply.get("ok"):
         result = reply.get("result")
         return result if isinstance(result, dict) else {}
@@ -53,11 +54,11 @@ class Client:
         self._sock = sock
         self._sock.settimeout(timeout)
         self._decoder = wire.Decoder(wire.MAX_DAEMON_MESSAGE)
-        self._pending: collections.deque[dict[str, Any]] = collections.deque()
+        self._pending: collections.deque[Message] = collections.deque()
         self._ids = itertools.count(1)
-        self.welcome: dict[str, Any] = {}
-        self.events: collections.deque[dict[str, Any]] = collections.deque(maxlen=1000)
-        self.alarms: collections.deque[dict[str, Any]] = collections.deque(maxlen=1000)
+        self.welcome: Message = {}
+        self.events: collections.deque[Message] = collections.deque(maxlen=1000)
+        self.alarms: collections.deque[Message] = collections.deque(maxlen=1000)
         self.goodbye: str | None = None
 
     @classmethod
@@ -86,7 +87,7 @@ class Client:
         return c
 
     # --- plumbing --------------------------------------------------------------------
-    def _send(self, msg: dict[str, Any]) -> None:
+    def _send(self, msg: Message) -> None:
         try:
             self._sock.sendall(wire.encode(msg))
         except OSError as exc:
@@ -106,7 +107,7 @@ class Client:
                 raise ClientError(f"garbled message from the daemon: {item.message}")
             self._route(item)
 
-    def _route(self, msg: dict[str, Any]) -> None:
+    def _route(self, msg: Message) -> None:
         kind = msg.get("type")
         if kind == "event":
             self.events.append(msg)
@@ -116,7 +117,7 @@ class Client:
             self.goodbye = str(msg.get("reason", ""))
         self._pending.append(msg)
 
-    def _next(self, want: Any) -> dict[str, Any]:
+    def _next(self, want: Callable[[Message], bool]) -> Message:
         while True:
             while self._pending:
                 msg = self._pending.popleft()
@@ -125,7 +126,7 @@ class Client:
             self._read()
 
     # --- API -------------------------------------------------------------------------
-    def command(self, name: str, /, **args: Any) -> dict[str, Any]:
+    def command(self, name: str, /, **args: object) -> Message:
         """Run a command; returns its result or raises :class:`CommandError`."""
         cid = next(self._ids)
         self._send({"type": "command", "id": cid, "name": name, "args": args})
@@ -136,8 +137,8 @@ class Client:
 
     def subscribe(
         self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = False, alarms: bool = False
-    ) -> dict[str, Any]:
-        msg: dict[str, Any] = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
+    ) -> Message:
+        msg: Message = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
         if signals is not None:
             msg["signals"] = signals
         self._send(msg)
@@ -146,14 +147,14 @@ class Client:
             raise CommandError(reply.get("code", "error"), reply.get("message", ""))
         return reply
 
-    def frames(self, count: int | None = None) -> Iterator[dict[str, Any]]:
+    def frames(self, count: int | None = None) -> Iterator[Message]:
         """Frames as they arrive (after :meth:`subscribe`)."""
         n = 0
         while count is None or n < count:
             yield self._next(lambda m: m["type"] == "frame")
             n += 1
 
-    def wait_for(self, predicate: Any, timeout: float = 5.0) -> dict[str, Any]:
+    def wait_for(self, predicate: Callable[[Message], bool], timeout: float = 5.0) -> Message:
         """The first frame satisfying ``predicate(frame)`` within ``timeout`` seconds."""
         t_end = time.monotonic() + timeout
         while time.monotonic() < t_end:
@@ -162,7 +163,7 @@ class Client:
                 return f
         raise ClientError("no frame matched in time")
 
-    def ping(self) -> dict[str, Any]:
+    def ping(self) -> Message:
         self._send({"type": "ping", "id": 0})
         return self._next(lambda m: m["type"] == "pong")
 
@@ -188,14 +189,14 @@ class AsyncClient:
         self._writer = writer
         self._decoder = wire.Decoder(wire.MAX_DAEMON_MESSAGE)
         self._ids = itertools.count(1)
-        self._waiting: dict[int, asyncio.Future[dict[str, Any]]] = {}
-        self._frame: dict[str, Any] | None = None
+        self._waiting: dict[int, asyncio.Future[Message]] = {}
+        self._frame: Message | None = None
         self._frame_event = asyncio.Event()
-        self.events: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=10000)
-        self.welcome: dict[str, Any] = {}
+        self.events: asyncio.Queue[Message] = asyncio.Queue(maxsize=10000)
+        self.welcome: Message = {}
         self.closed = asyncio.Event()
         self.close_reason = ""
-        self._subscribed: asyncio.Future[dict[str, Any]] | None = None
+        self._subscribed: asyncio.Future[Message] | None = None
         self._task: asyncio.Task[None] | None = None
 
     @classmethod
@@ -210,7 +211,7 @@ class AsyncClient:
         except (FileNotFoundError, ConnectionRefusedError, OSError, asyncio.TimeoutError) as exc:
             raise ClientError(f"no ftelab daemon reachable: {exc}") from None
         c = cls(reader, writer)
-        welcome: asyncio.Future[dict[str, Any]] = asyncio.get_running_loop().create_future()
+        welcome: asyncio.Future[Message] = asyncio.get_running_loop().create_future()
         c._welcome_future = welcome
         c._task = asyncio.create_task(c._read_loop())
         c._send(_hello(role, client, token))
@@ -224,9 +225,9 @@ class AsyncClient:
             raise
         return c
 
-    _welcome_future: asyncio.Future[dict[str, Any]] | None = None
+    _welcome_future: asyncio.Future[Message] | None = None
 
-    def _send(self, msg: dict[str, Any]) -> None:
+    def _send(self, msg: Message) -> None:
         if self.closed.is_set():
             raise ClientError(f"not connected ({self.close_reason})")
         self._writer.write(wire.encode(msg))
@@ -251,13 +252,14 @@ class AsyncClient:
                 if not fut.done():
                     fut.set_exception(ClientError(self.close_reason or "connection closed"))
 
-    def _route(self, msg: dict[str, Any]) -> None:
+    def _route(self, msg: Message) -> None:
         kind = msg.get("type")
         if kind == "frame":
             self._frame = msg
             self._frame_event.set()
         elif kind == "reply":
-            fut = self._waiting.pop(msg.get("id"), None)  # type: ignore[arg-type]
+            cid = msg.get("id")
+            fut = self._waiting.pop(cid, None) if isinstance(cid, int) else None
             if fut is not None and not fut.done():
                 fut.set_result(msg)
         elif kind == "welcome" and self._welcome_future and not self._welcome_future.done():
@@ -273,9 +275,9 @@ class AsyncClient:
         elif kind in ("event", "alarm", "error", "pong") and not self.events.full():
             self.events.put_nowait(msg)
 
-    async def command(self, name: str, /, *, timeout: float = 30.0, **args: Any) -> dict[str, Any]:
+    async def command(self, name: str, /, *, timeout: float = 30.0, **args: object) -> Message:
         cid = next(self._ids)
-        fut: asyncio.Future[dict[str, Any]] = asyncio.get_running_loop().create_future()
+        fut: asyncio.Future[Message] = asyncio.get_running_loop().create_future()
         self._waiting[cid] = fut
         self._send({"type": "command", "id": cid, "name": name, "args": args})
         try:
@@ -286,15 +288,15 @@ class AsyncClient:
 
     async def subscribe(
         self, *, frames_hz: float = 30.0, signals: list[str] | None = None, events: bool = True, alarms: bool = True
-    ) -> dict[str, Any]:
+    ) -> Message:
         self._subscribed = asyncio.get_running_loop().create_future()
-        msg: dict[str, Any] = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
+        msg: Message = {"type": "subscribe", "frames_hz": frames_hz, "events": events, "alarms": alarms}
         if signals is not None:
             msg["signals"] = signals
         self._send(msg)
         return await asyncio.wait_for(self._subscribed, 10.0)
 
-    async def next_frame(self) -> dict[str, Any]:
+    async def next_frame(self) -> Message:
         """The newest frame not yet seen (frames in between are skipped)."""
         self._frame_event.clear()
         await self._frame_event.wait()
@@ -302,7 +304,7 @@ class AsyncClient:
             raise ClientError(self.close_reason or "connection closed")
         return self._frame
 
-    async def frames(self) -> AsyncIterator[dict[str, Any]]:
+    async def frames(self) -> AsyncIterator[Message]:
         while True:
             yield await self.next_frame()
 

@@ -33,17 +33,36 @@ from ftelab.daemon.schema import Role
 DEFAULT_WATCH = ["t_s", "alt_msl_m", "tas_mps", "cas_mps", "vs_mps", "theta_rad", "phi_rad", "psi_rad", "alpha_rad", "nz_g"]
 
 
+DESCRIPTION = "Send one command to a running ftelab daemon and print the reply."
+
+
+class _Help(argparse.Action):
+    """``ftelab ctl --help``: the full command line's help."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: object, option: str | None = None) -> None:
+        full().print_help()
+        parser.exit()
+
+
 def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    """``ftelab ctl``: its words are parsed by :func:`full` when it runs, so that the other
+    commands of ``ftelab`` do not build ctl's forty parsers."""
+    p = sub.add_parser("ctl", help="send one command to a running daemon", description=DESCRIPTION, add_help=False)
+    p.add_argument("-h", "--help", action=_Help, nargs=0, help="every command, argument, unit and range")
+    p.add_argument("--socket", metavar="PATH", help="daemon socket (default: $FTELAB_SOCKET or the runtime directory)")
+    p.add_argument("--json", action="store_true", help="print the reply as JSON")
+    p.add_argument("words", nargs=argparse.REMAINDER, metavar="COMMAND ...", help="the command and its arguments")
+    p.set_defaults(handler=cmd_ctl)
+
+
+def full(only: str | None = None) -> argparse.ArgumentParser:
+    """ftelab ctl's command line, every command of the registry on it (or only the one named)."""
     from ftelab.daemon.commands import REGISTRY
 
-    p = sub.add_parser(
-        "ctl",
-        help="send one command to a running daemon",
-        description="Send one command to a running ftelab daemon and print the reply.",
-        epilog=ctlargs.summary(REGISTRY),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+    p = argparse.ArgumentParser(
+        prog="ftelab ctl", description=DESCRIPTION, epilog=ctlargs.summary(REGISTRY), formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    b = ctlargs.build(p, REGISTRY)
+    b = ctlargs.build(p, REGISTRY, only=only)
     s = b.leaf("watch", "print frames of some signals (JSON lines with --json)")
     s.add_argument("signals", nargs="*", metavar="SIGNAL", help="signal names (default: a few flight parameters)")
     s.add_argument("--count", type=int, metavar="N", help="stop after N frames")
@@ -51,7 +70,16 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     s = b.leaf("raw", "any command by name with JSON arguments")
     s.add_argument("name", metavar="COMMAND")
     s.add_argument("args", nargs="?", default="{}", metavar="JSON", help="a JSON object (default {})")
-    p.set_defaults(handler=cmd_ctl)
+    return p
+
+
+def parse(words: list[str], *, socket: str | None = None, json_output: bool = False) -> argparse.Namespace:
+    """The words after ``ftelab ctl`` (and its --socket and --json given before them)."""
+    first = next((i for i, w in enumerate(words) if not w.startswith("-") and (i == 0 or words[i - 1] != "--socket")), None)
+    a = full(words[first] if first is not None else None).parse_args(words)
+    a.socket = a.socket or socket
+    a.json = a.json or json_output
+    return a
 
 
 def request(a: argparse.Namespace) -> tuple[str, dict[str, object]]:
@@ -77,9 +105,10 @@ def role_for(name: str) -> Role:
     return spec.role if spec is not None else "observer"
 
 
-def cmd_ctl(a: argparse.Namespace) -> int:
+def cmd_ctl(top: argparse.Namespace) -> int:
     from ftelab.client import Client, ClientError, CommandError
 
+    a = parse(list(top.words), socket=top.socket, json_output=top.json)
     try:
         if a.ctl_spec == "watch":
             return _watch(a)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ftelab.daemon.capabilities import StateSource
 from ftelab.daemon.schema import Arg, CommandSpec, Registry
+from ftelab.daemon.schema import number_text as _g
 from sim_core.units import M_PER_FT, MPS_PER_KT, RAD_PER_DEG
 
 Spec = CommandSpec[StateSource]
@@ -95,10 +96,6 @@ def keys(spec: Spec) -> dict[str, Way]:
 
 
 # ---------------------------------------------------------------- help
-def _g(x: float) -> str:
-    return str(int(x)) if x == int(x) and abs(x) < 1e12 else f"{x:.6g}"
-
-
 def describe(w: Way) -> str:
     """The help of one way: meaning, unit, range and default, in the way's unit."""
     a, f = w.arg, w.si_per_unit
@@ -130,13 +127,20 @@ def _given(spec: Spec, a: Arg) -> str:
         return a.name.upper()
     if spec.keyvalue and not a.positional:
         return " | ".join(f"{k}=X" for k, w in keys(spec).items() if w.arg is a)
-    out = [w.metavar if w.flag is None else f"{w.flag} {w.metavar}" for w in ways(a)]
+    out = [w.metavar if w.flag is None else f"{w.flag} {w.metavar}" for w in ways(a)] + _words(spec, a)
     if a.kind == "bool":
         out = [_option(a.name)]
     elif a.kind == "mass_map":
         out.append(f"{_option(_base(a))} {ways(a)[0].metavar}")
     out += [_option(c) for c in _choice_flags(a)]
     return " | ".join(out)
+
+
+def _words(spec: Spec, a: Arg) -> list[str]:
+    """The bool arguments also taken in the place of an optional positional number (``time-scale max``)."""
+    if not (a.positional and a.kind in ("number", "integer") and not a.required):
+        return []
+    return [b.name for b in spec.args if b.kind == "bool"]
 
 
 def _choice_flags(a: Arg) -> list[str]:
@@ -255,12 +259,15 @@ class Builder:
         return p
 
 
-def build(parser: argparse.ArgumentParser, registry: Registry) -> Builder:
-    """One sub-command of ``parser`` per place of the registry's commands on ctl's command line."""
+def build(parser: argparse.ArgumentParser, registry: Registry, *, only: str | None = None) -> Builder:
+    """One sub-command of ``parser`` per place of the registry's commands on ctl's command line
+    (only the one named ``only``, when it is one: a command line needs no other)."""
     b = Builder(parser)
     entries: dict[str, list[Spec]] = {}
     for spec in registry.values():
         entries.setdefault(spec.ctl[0], []).append(spec)
+    if only in entries:
+        entries = {only: entries[only]}
     for entry, specs in entries.items():
         if all(len(s.ctl) == 2 and not s.ctl[1].startswith("--") for s in specs):
             group = b.leaf(entry, " | ".join(s.ctl[1] for s in specs))
@@ -293,16 +300,16 @@ def _describe_spec(spec: Spec) -> str:
 
 def _add(p: argparse.ArgumentParser, spec: Spec, *, optional: bool = False) -> None:
     p.set_defaults(ctl_spec=spec.name)
-    flags = [a.name for a in spec.args if a.kind == "bool"]
     for arg in spec.args:
         if spec.keyvalue and not arg.positional:
             continue
         ws = ways(arg)
         if arg.positional:
-            words = flags if arg.kind in ("number", "integer") and not arg.required else []
+            words = _words(spec, arg)
+            about = describe(ws[0]) + (f"; or {' or '.join(words)}" if words else "")
             nargs = "?" if optional or not arg.required else None
             p.add_argument(
-                arg.name, nargs=nargs, type=_type(arg, words), metavar=ws[0].metavar, help=_escape(describe(ws[0])),
+                arg.name, nargs=nargs, type=_type(arg, words), metavar=ws[0].metavar, help=_escape(about),
                 choices=arg.choices or None,
             )  # fmt: skip
         elif arg.kind == "bool":

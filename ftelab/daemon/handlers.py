@@ -26,7 +26,7 @@ from ftelab.daemon.context import (
     WithReports,
     WithSnapshots,
     WithStop,
-)  # fmt: skip
+)
 from ftelab.daemon.dispatch import on_desk, on_source, refusing
 from ftelab.daemon.schema import Args, CommandError
 from ftelab.daemon.snapshots import Saved

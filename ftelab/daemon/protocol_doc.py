@@ -8,13 +8,10 @@ from __future__ import annotations
 
 from ftelab.daemon.commands import REGISTRY
 from ftelab.daemon.schema import Arg, Registry
+from ftelab.daemon.schema import number_text as _g
 
 BEGIN = "<!-- the commands: written from ftelab/daemon/commands.py by python -m ftelab.daemon.protocol_doc -->"
 END = "<!-- end of the commands -->"
-
-
-def _g(x: float) -> str:
-    return str(int(x)) if x == int(x) and abs(x) < 1e12 else f"{x:.6g}"
 
 
 def _range(a: Arg) -> str:

@@ -29,6 +29,11 @@ MAX_STRING = 200
 MAX_NUMBERS = 16
 
 
+def number_text(x: float) -> str:
+    """A number for people: an integer as such (1000000, not 1e+06), else 6 significant digits."""
+    return str(int(x)) if x == int(x) and abs(x) < 1e12 else f"{x:.6g}"
+
+
 class CommandError(Exception):
     """A command refused: an error code of :mod:`ftelab.wire` and a message for people."""
 

@@ -37,7 +37,7 @@ from sim_core.failures.catalogue import (
     System,
     catalogue_entries,
     failure_from_mapping,
-)  # fmt: skip
+)
 from sim_core.failures.manager import FailureManager
 from sim_core.signals import signal_names, signal_table
 from xplane.catalogue import Catalogue
@@ -85,7 +85,7 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         self._failure_defs: dict[str, FailureDef] = {}
         self.failures = FailureManager({}, 0)
         self._weather = WeatherSpec()
-        self._pending: set[asyncio.Task[Any]] = set()
+        self._pending: set[asyncio.Task[None]] = set()
         self._daemon: AlarmSink | None = None
         self._t_packet = 0.0
         self._reapply = False

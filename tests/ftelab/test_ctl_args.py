@@ -12,7 +12,7 @@ from ftelab import ctl, ctlargs
 from ftelab.daemon import capabilities as cap
 from ftelab.daemon.capabilities import StateSource
 from ftelab.daemon.commands import REGISTRY
-from ftelab.daemon.schema import Arg, CommandSpec, Registry, validate
+from ftelab.daemon.schema import Arg, CommandSpec, Registry, number_text, validate
 
 M_PER_FT = 0.3048  # exact (international foot)
 MPS_PER_KT = 1852.0 / 3600.0  # exact (international nautical mile per hour)
@@ -24,7 +24,8 @@ def parse(*argv: str, registry: Registry = REGISTRY) -> tuple[str, dict[str, obj
     if registry is REGISTRY:
         root = argparse.ArgumentParser(prog="ftelab")
         ctl.add_parser(root.add_subparsers(dest="command"))
-        return ctl.request(root.parse_args(["ctl", *argv]))
+        top = root.parse_args(["ctl", *argv])
+        return ctl.request(ctl.parse(top.words, socket=top.socket, json_output=top.json))
     p = argparse.ArgumentParser(prog="ftelab ctl")
     ctlargs.build(p, registry)
     return ctlargs.request(p.parse_args(list(argv)), registry)
@@ -196,11 +197,11 @@ def test_help_lists_every_command_and_argument_with_unit_and_range(capsys: pytes
             if a.unit:
                 assert f"[{a.unit}" in ctlargs.describe(w)
             if a.lo is not None and a.hi is not None:
-                assert f"{ctlargs._g(a.lo)}..{ctlargs._g(a.hi)}" in ctlargs.describe(w)
+                assert f"{number_text(a.lo)}..{number_text(a.hi)}" in ctlargs.describe(w)
     for spec in REGISTRY.values():
-        argv = ["ctl", *spec.ctl, "--help"] if not spec.ctl[-1].startswith("--") else ["ctl", spec.ctl[0], "--help"]
+        words = [*spec.ctl, "--help"] if not spec.ctl[-1].startswith("--") else [spec.ctl[0], "--help"]
         with pytest.raises(SystemExit):
-            p.parse_args(argv)
+            ctl.parse(words)
         text = "".join(capsys.readouterr().out.split())  # argparse wraps lines (and long words)
         for a in spec.args:
             for w in ctlargs.ways(a):
