@@ -321,7 +321,7 @@ class Daemon:
     # ================================================================ commands
     def execute(self, session: Session, name: str, args: Mapping[str, object], command_id: int) -> WireMap:
         try:
-            result = dispatch.run(commands.REGISTRY, self.desk, name, args, session.role)
+            result = dispatch.run(commands.REGISTRY, self.desk, name, args=args, role=session.role)
         except commands.CommandError as exc:
             return wire.error_reply(command_id, exc.code, exc.message)
         except SimError as exc:

@@ -78,11 +78,11 @@ def on_source(spec: CommandSpec[T_source]) -> Callable[[Callable[[T_source, Args
     return register
 
 
-def run(registry: Registry, desk: Desk[StateSource], name: str, raw: Mapping[str, object], role: Role) -> WireMap:
+def run(registry: Registry, desk: Desk[StateSource], name: str, *, args: Mapping[str, object], role: Role) -> WireMap:
     """Check and execute one command; raises :class:`CommandError`."""
     spec = registry.get(name)
     if spec is None:
         raise CommandError(wire.UNKNOWN_COMMAND, f"no command {name!r}; commands: {', '.join(sorted(registry))}")
     if spec.role == "instructor" and role != "instructor":
         raise CommandError(wire.FORBIDDEN, f"{name} needs the instructor role; this connection is an observer (read-only)")
-    return HANDLERS[name](desk, raw)
+    return HANDLERS[name](desk, args)
