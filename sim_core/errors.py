@@ -6,7 +6,10 @@ catch one type and show its message; the message always names what was wrong.
 
 from __future__ import annotations
 
-import numpy as np
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # numpy is not imported for the errors alone: ftelab ctl and --help use them
+    import numpy as np
 
 
 class SimError(Exception):
@@ -31,8 +34,8 @@ class TrimError(SimError):
     def __init__(self, message: str, *, result: object = None) -> None:
         super().__init__(message)
         self.result = result
-        """The solver's result object (``scipy.optimize.OptimizeResult``, which scipy does not type),
-        for diagnosis; None when the trim stopped before solving."""
+        """The solver's result (:class:`sim_core.analysis.lsq.Solution`), for diagnosis; None when
+        the trim stopped before solving."""
 
 
 class DivergenceError(SimError):
@@ -40,7 +43,11 @@ class DivergenceError(SimError):
 
     def __init__(self, message: str, *, rows: np.ndarray | None = None) -> None:
         super().__init__(message)
-        self.rows: np.ndarray = rows if rows is not None else np.zeros((0, 0))
+        if rows is None:
+            import numpy
+
+            rows = numpy.zeros((0, 0))
+        self.rows: np.ndarray = rows
         """The signal rows recorded before the stop, one per row (so a run loses nothing; empty when
         none were)."""
 

@@ -58,6 +58,22 @@ _MODE_PARAMS = {
 }  # fmt: skip
 
 
+class ForwardClock:
+    """The daemon's time from X-Plane's: X-Plane's plus an offset that grows whenever X-Plane's
+    clock goes back (it restarted, or a flight was loaded), by however little, so that the
+    daemon's time never runs backwards and recordings stay ordered."""
+
+    def __init__(self) -> None:
+        self._offset = 0.0
+        self._last_raw = -math.inf
+
+    def time_s(self, raw: float) -> float:
+        if raw < self._last_raw:
+            self._offset += self._last_raw - raw
+        self._last_raw = raw
+        return raw + self._offset
+
+
 class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSource, cap.Limited, cap.Linked, cap.Closing, cap.Attaching):
     """X-Plane, seen through the UDP link, as a state source."""
 
@@ -91,8 +107,7 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         self._t_packet = 0.0
         self._reapply = False
         self._weather_set = False
-        self._t_offset = 0.0
-        self._t_last_raw = -math.inf
+        self._clock = ForwardClock()
 
     # --- lifecycle ----------------------------------------------------------------------------
     async def start(self, timeout_s: float = 10.0) -> None:
@@ -158,10 +173,7 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         raw = row[self._index["t_s"]]
         if not math.isfinite(raw):
             raw = time.monotonic() - self._t0
-        if raw < self._t_last_raw - 1.0:  # X-Plane's clock went back (it restarted): our time goes on
-            self._t_offset += self._t_last_raw - raw
-        self._t_last_raw = raw
-        row[self._index["t_s"]] = raw + self._t_offset
+        row[self._index["t_s"]] = self._clock.time_s(raw)
         self._row = row
         if self._reapply:
             self._reapply = False
