@@ -19,7 +19,7 @@ from typing import Any, Callable, Iterable
 from textual.app import App, ComposeResult, SystemCommand
 from textual.screen import Screen
 from textual.widget import Widget
-from textual.widgets import Footer, TabbedContent, TabPane, Tabs
+from textual.widgets import TabbedContent, TabPane, Tabs
 from textual.worker import Worker, WorkerState
 
 from console.dialogs import ChannelsDialog, ChoiceDialog, ConfirmDialog, HelpDialog, ManoeuvreDialog, NameDialog
@@ -35,6 +35,7 @@ from console.panels.observer import ObserverPanel
 from console.store import Store
 from console.values import mapping
 from console.widgets.envelope import CgEnvelope
+from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
 from console.widgets.strip import GROUPS, window_label
@@ -46,6 +47,9 @@ log = logging.getLogger(__name__)
 
 NUMBERS_HZ = 10.0
 PLOTS_HZ = 2.0
+BEHIND_DIALOG_HZ = 1.0
+"""The repaint rate of the (dimmed) screen behind an open dialog: each repaint there re-renders
+the whole screen through the dialog's tint (0.6 of a core at 160x48 at the full rates)."""
 STEP_S = 0.1
 """What one press of the step key advances while frozen."""
 WEATHER_EVENTS = frozenset({"weather", "storm", "gust"})
@@ -66,6 +70,7 @@ class ConsoleApp(App[None]):
         self._link_was_up = False
         self._catalogue_key: tuple[object, ...] | None = None
         self._reported: set[str] = set()
+        self._behind_dialog: dict[str, float] = {}
         self.clock = time.time
         """Wall clock for the console's own events (link changes)."""
         self.panels: dict[str, Widget] = {}
@@ -93,7 +98,7 @@ class ConsoleApp(App[None]):
             for i, (tid, title) in enumerate(TABS):
                 with TabPane(f"{i + 1} {title}", id=tid):
                     yield self.panels[tid]
-        yield Footer()
+        yield KeyFooter()
 
     def on_mount(self) -> None:
         start(self, self.link.run, group="link")
@@ -108,13 +113,28 @@ class ConsoleApp(App[None]):
     def live(self) -> bool:
         return self.link.connected
 
+    def _behind_dialog_wait(self, what: str) -> bool:
+        """True while a dialog is open and ``what`` was repainted behind it less than
+        1/BEHIND_DIALOG_HZ ago (the values behind a dialog stay live, at a lower rate)."""
+        if len(self.screen_stack) <= 1:
+            return False
+        now = time.monotonic()
+        if now - self._behind_dialog.get(what, -math.inf) < 1.0 / BEHIND_DIALOG_HZ:
+            return True
+        self._behind_dialog[what] = now
+        return False
+
     def _tick_numbers(self) -> None:
+        if self._behind_dialog_wait("numbers"):
+            return
         try:
             self._repaint_numbers()
         except Exception:  # noqa: BLE001 - a drawing bug must not close the FTE's console
             self._report_once("numbers")
 
     def _tick_plots(self) -> None:
+        if self._behind_dialog_wait("plots"):
+            return
         try:
             if self.active_tab == "observer":
                 self.observer_panel.redraw_charts()

@@ -5,6 +5,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 FORBIDDEN_IN_SIM_CORE = {
     "socket",
@@ -95,6 +97,7 @@ def test_protocol_docs_list_every_command() -> None:
 LINTED = ("sim_core", "ftelab", "console", "xplane", "tests", "benchmarks", "tools")
 
 
+@pytest.mark.live  # a subprocess
 def test_lint_and_format() -> None:
     """Oracle: ruff (pyflakes, import order, the 140-column line length of pyproject.toml) finds
     nothing, and ``ruff format`` would change nothing."""
@@ -106,6 +109,7 @@ def test_lint_and_format() -> None:
         assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
+@pytest.mark.live  # a subprocess
 def test_the_console_process_never_loads_the_engine() -> None:
     """Oracle: the console issue: the console imports only sim_core's signals and codec and the
     client library — checked in a fresh interpreter, transitive imports included."""

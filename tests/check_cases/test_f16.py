@@ -62,6 +62,7 @@ def test_thrust_check_cases(f16: Profile, row: dict[str, str]) -> None:
     assert abs(t / LBF - float(row["out:thrustBodyForce_X"])) <= float(row["tol:thrustBodyForce_X"])
 
 
+@pytest.mark.live  # the ftelab command in a subprocess
 def test_published_trim_through_the_cli() -> None:
     """Oracle: Stevens & Lewis (3rd ed.) published trim, sea level, 502 ft/s, CG 0.35 cbar,
     wings level, gamma = 0: alpha 2.115 deg (0.03691 rad), throttle 0.1385, elevator -0.7588 deg.

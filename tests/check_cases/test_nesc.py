@@ -99,6 +99,7 @@ def test_case02_tumbling_brick_rates_and_attitude(case02: dict[str, np.ndarray])
     assert worst < 0.01, worst
 
 
+@pytest.mark.live  # the ftelab command in a subprocess
 def test_case04_adaptive_integrator_agrees(tmp_path: Path) -> None:
     """Oracle: NESC case 4 again, with scipy's adaptive DOP853 between 0.1 s steps (the
     verification-run option): altitude within 0.05 ft, down velocity within 0.01 ft/s."""

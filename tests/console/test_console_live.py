@@ -31,6 +31,8 @@ from console.keys import TABS
 from ftelab.client import Client
 from tests.ftelab.daemon_helpers import DaemonProcess
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 @pytest.fixture(scope="module")
 def daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]

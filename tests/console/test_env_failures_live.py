@@ -30,6 +30,8 @@ from sim_core.units import M_PER_FT, MPS_PER_KT
 from tests.console.test_console_live import connected, keys_handled, type_into, until
 from tests.ftelab.daemon_helpers import DaemonProcess
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 def _no_failures(listing: dict) -> bool:
     """Nothing armed, nothing active (the listing also carries the sim time ``t_s``)."""

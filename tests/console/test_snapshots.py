@@ -16,6 +16,7 @@ from typing import Any
 
 import pytest
 
+import console.app
 from console.app import ConsoleApp
 from tests.console.recorded import RecordedLink
 
@@ -28,6 +29,15 @@ def utc(monkeypatch: pytest.MonkeyPatch) -> None:
     """The events screen shows wall-clock times: render them in one time zone."""
     monkeypatch.setenv("TZ", "UTC")
     time.tzset()
+
+
+@pytest.fixture(autouse=True)
+def repaint_only_when_told(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numbers and plots are repainted when the test says (``settle``), not by the app's
+    timers as well: the render does not depend on when a timer fired, and the app does not spend
+    the test repainting a recording that does not change."""
+    monkeypatch.setattr(console.app, "NUMBERS_HZ", 1e-3)
+    monkeypatch.setattr(console.app, "PLOTS_HZ", 1e-3)
 
 
 def recorded_app() -> ConsoleApp:

@@ -14,6 +14,8 @@ from tests.ftelab.daemon_helpers import DaemonProcess
 from tests.ftelab.test_daemon_xplane import FakeProcess
 from xplane.fake import free_port
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 @pytest.fixture(scope="module")
 def xp_daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]

@@ -7,8 +7,11 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from tests.helpers import ftelab, read_csv
+
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
 
 
 def test_help_lists_the_commands() -> None:

@@ -36,6 +36,7 @@ def test_the_vocabulary_is_the_engines() -> None:
     assert commands.SURFACES == tuple(SURFACES)
 
 
+@pytest.mark.live  # a fresh interpreter in a subprocess
 def test_the_registry_does_not_load_the_engine() -> None:
     """Oracle: ftelab ctl builds its parser from the registry: importing it (and ctl) in a fresh
     interpreter loads neither numpy, numba, scipy nor the engine."""

@@ -15,6 +15,8 @@ from ftelab.client import Client, CommandError
 from tests.ftelab.daemon_helpers import DaemonProcess
 from tests.helpers import read_csv
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 @pytest.fixture(scope="module")
 def daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]

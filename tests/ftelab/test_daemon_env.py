@@ -12,6 +12,8 @@ import pytest
 from ftelab.client import Client, CommandError
 from tests.ftelab.daemon_helpers import DaemonProcess
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 @pytest.fixture(scope="module")
 def daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]

@@ -18,6 +18,8 @@ from tests.ftelab.daemon_helpers import DaemonProcess, FakeXPlaneProcess
 from tests.helpers import ROOT
 from xplane.fake import free_port
 
+pytestmark = pytest.mark.live  # a daemon in a subprocess, in real time
+
 
 @pytest.fixture(scope="module")
 def xplane(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[DaemonProcess, Path]]:

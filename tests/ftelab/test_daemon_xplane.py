@@ -19,6 +19,8 @@ from tests.ftelab.daemon_helpers import DaemonProcess
 from tests.helpers import ROOT
 from xplane.fake import free_port
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 class FakeProcess:
     """``ftelab xplane-fake`` in a subprocess."""

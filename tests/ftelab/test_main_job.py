@@ -8,6 +8,8 @@ import pytest
 
 from ftelab import console_cli
 
+pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
+
 
 def test_main_job_starts_a_daemon_and_stops_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Oracle: the CLI contract of README.md (make run, plain ``ftelab``): it starts a daemon on the default

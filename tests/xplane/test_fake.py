@@ -32,6 +32,8 @@ from xplane.codec import decode, encode
 from xplane.fake import FakeXPlane, free_port
 from xplane.messages import Becn, Dref, RposReply, RposRequest, RrefReply, RrefRequest, Vehx, f32
 
+pytestmark = pytest.mark.live  # UDP sockets on loopback, in real time
+
 VERSIONS = (10, 11, 12)
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

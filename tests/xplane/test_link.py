@@ -27,6 +27,8 @@ from xplane.errors import XPlaneError
 from xplane.fake import FakeXPlane, free_port
 from xplane.link import XPlaneLink
 
+pytestmark = pytest.mark.live  # UDP sockets on loopback, in real time
+
 VERSIONS = (10, 11, 12)
 M_PER_FT = 0.3048  # exact (international foot)
 MPS_PER_KT = 1852.0 / 3600.0  # exact (international nautical mile)

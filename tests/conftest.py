@@ -1,0 +1,28 @@
+"""Every test that starts a process or opens a socket is marked ``live`` (``make test-fast`` leaves
+those out, ``make test`` runs them): a test without the mark that tries either fails, naming what
+it tried, so the edit loop stays free of real time and subprocesses."""
+
+from __future__ import annotations
+
+import socket
+import subprocess
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+
+def _refuse(what: str) -> Any:
+    def refuse(*_args: Any, **_kwargs: Any) -> Any:
+        raise AssertionError(f"this test {what}: mark it live (pytest.mark.live), or test it without")
+
+    return refuse
+
+
+@pytest.fixture(autouse=True)
+def _live_needs_its_mark(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    if request.node.get_closest_marker("live") is None:
+        monkeypatch.setattr(subprocess.Popen, "__init__", _refuse("starts a process"))
+        monkeypatch.setattr(socket.socket, "bind", _refuse("binds a socket"))
+        monkeypatch.setattr(socket.socket, "connect", _refuse("connects a socket"))
+    yield
