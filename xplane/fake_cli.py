@@ -5,7 +5,6 @@ SIGINT or SIGTERM."""
 from __future__ import annotations
 
 import argparse
-import asyncio
 import logging
 import signal
 import sys
@@ -39,6 +38,8 @@ def add_parser(sub: Any) -> None:
 
 
 def cmd_xplane_fake(args: argparse.Namespace) -> int:
+    import asyncio  # here, not at the top: ftelab --help does not need it
+
     from sim_core.errors import SimError
     from xplane.errors import XPlaneError
 
@@ -57,6 +58,8 @@ def cmd_xplane_fake(args: argparse.Namespace) -> int:
 
 
 async def _run(args: argparse.Namespace) -> int:
+    import asyncio
+
     from xplane.fake import FakeXPlane
 
     host = args.host or ("0.0.0.0" if args.beacon else "127.0.0.1")

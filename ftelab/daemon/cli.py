@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import asyncio
 import logging
 import sys
 from pathlib import Path
@@ -51,6 +50,8 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
 
 
 def cmd_daemon(args: argparse.Namespace) -> int:
+    import asyncio  # here, not at the top: ftelab --help and the other commands do not need it
+
     from ftelab.daemon import handlers  # noqa: F401 - registers the commands
     from ftelab.daemon.app import Daemon
     from ftelab.daemon.listen import StartupError
