@@ -1,3 +1,3 @@
-from ftelab.cli import main
+from ftelab.cli import entry
 
-raise SystemExit(main())
+entry()

@@ -33,7 +33,7 @@ def add_run_parser(sub: Any) -> None:
     p.add_argument("--integrator", choices=("rk4", "adaptive"), help="fixed-step RK4 (default) or scipy's adaptive DOP853 (verification)")
     p.add_argument("--out", required=True, metavar="FILE.csv", help="CSV file to write (a .json sidecar is written beside it)")
     p.add_argument("--out-rate-hz", type=float, metavar="HZ", help="thin the CSV to this rate (default: every step)")
-    p.set_defaults(handler=cmd_run)
+    p.set_defaults(handler=cmd_run, exit_at_once=True)  # see ftelab.cli.entry
 
 
 def add_trim_parser(sub: Any) -> None:
@@ -53,12 +53,12 @@ def add_trim_parser(sub: Any) -> None:
     p.add_argument("--cg-x-mac", type=float, metavar="F", help="CG position as a fraction of the MAC")
     p.add_argument("--mass-kg", type=float, metavar="M", help="total mass, reached by scaling the fuel load")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(handler=cmd_trim)
+    p.set_defaults(handler=cmd_trim, exit_at_once=True)  # see ftelab.cli.entry
 
 
 def add_profiles_parser(sub: Any) -> None:
     p = sub.add_parser("profiles", help="list the bundled aircraft profiles")
-    p.set_defaults(handler=cmd_profiles)
+    p.set_defaults(handler=cmd_profiles, exit_at_once=True)  # see ftelab.cli.entry
 
 
 # --- ftelab profiles ------------------------------------------------------------------------
@@ -135,7 +135,8 @@ def fly_to_csv(sim: Any, *, duration_s: float, out: Path, every: int, meta: dict
     start = sim.signals()
     ext = {f"{n}_max": start[n] for n in watch} | {"nz_g_min": start["nz_g"]}
     n_total = int(round(duration_s / sim.dt))
-    chunk = max(every, (max(1, int(round(1.0 / sim.dt))) // every) * every)  # about 1 s per chunk
+    one_s = max(every, (max(1, int(round(1.0 / sim.dt))) // every) * every)  # about 1 s simulated, whole rows
+    chunk = one_s
     stopped = None
     t_wall = time.perf_counter()
     bar = _Progress(duration_s) if progress else None
@@ -161,11 +162,13 @@ def fly_to_csv(sim: Any, *, duration_s: float, out: Path, every: int, meta: dict
         try:
             while done < n_total and stopped is None:
                 n = min(chunk, n_total - done)
+                t_chunk = time.perf_counter()
                 try:
                     rows = sim.advance(n, record_every=every)
                 except DivergenceError as exc:
                     rows, stopped = exc.rows, str(exc)
                 done += n
+                chunk = _next_chunk(chunk, time.perf_counter() - t_chunk, one_s)
                 take_events()
                 if rows is not None and rows.size:
                     rec.write(rows)
@@ -212,6 +215,21 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"ftelab: error: {result.stopped} (the rows up to the stop are in {out})", file=sys.stderr)
         return 1
     return 0
+
+
+CHUNK_WALL_S = 0.1
+"""The wall time one call into the engine aims at in ``ftelab run``: short enough for a live
+progress line, long enough that the calls cost nothing (a call per simulated second cost 0.3 s
+of a 600 s flight that flies in 0.5 s)."""
+
+
+def _next_chunk(chunk: int, wall_s: float, one_s: int) -> int:
+    """The next call's step count: scaled towards CHUNK_WALL_S of wall time, at most doubling,
+    between one simulated second and a simulated minute, in whole output rows (``one_s`` is a
+    multiple of the output interval)."""
+    scale = 2.0 if wall_s <= 0.0 else min(2.0, CHUNK_WALL_S / wall_s)
+    seconds = min(60, max(1, int(scale * chunk / one_s)))
+    return seconds * one_s
 
 
 class _Progress:

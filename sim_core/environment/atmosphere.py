@@ -55,10 +55,11 @@ def _layer_bases() -> tuple[np.ndarray, np.ndarray]:
     t_base = np.empty_like(_H_BASE)
     p_base = np.empty_like(_H_BASE)
     t_base[0], p_base[0] = T_SL, P_SL
+    in_python = getattr(_pressure_in_layer, "py_func", _pressure_in_layer)  # NUMBA_DISABLE_JIT=1: already Python
     for i in range(1, len(_H_BASE)):
         dh = _H_BASE[i] - _H_BASE[i - 1]
         t_base[i] = t_base[i - 1] + _LAPSE[i - 1] * dh
-        p_base[i] = _pressure_in_layer.py_func(p_base[i - 1], t_base[i - 1], _LAPSE[i - 1], dh)
+        p_base[i] = in_python(p_base[i - 1], t_base[i - 1], _LAPSE[i - 1], dh)
     return t_base, p_base
 
 

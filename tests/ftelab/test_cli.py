@@ -35,6 +35,32 @@ def test_run_writes_csv_and_sidecar(tmp_path: Path) -> None:
     assert meta["profile"]["name"] == "c310" and meta["units"]["alt_msl_m"] == "m" and "numba" in meta["versions"]
 
 
+def test_a_long_run_leaves_every_row_written(tmp_path: Path) -> None:
+    """Oracle: the recording contract and ftelab.cli.entry's promise: a run that flies in calls of
+    changing length (about 0.1 s of wall time each) and leaves without the interpreter's teardown
+    still writes one row per output interval, in time order, with the last row at the end time,
+    and a complete sidecar (300 s at 2 Hz: 601 rows)."""
+    out = tmp_path / "long.csv"
+    ftelab("run", "c310", "--duration", "300", "--out", str(out), "--out-rate-hz", "2")
+    t = read_csv(out)["t_s"]
+    assert len(t) == 601 and np.allclose(np.diff(t), 0.5, atol=1e-9) and t[-1] == pytest.approx(300.0, abs=1e-9)
+    assert json.loads(out.with_suffix(".json").read_text())["rows"] == 601
+
+
+def test_output_piped_into_a_reader_that_stops(tmp_path: Path) -> None:
+    """Oracle: the CLI contract (errors are one clear line, and only for errors): output piped into
+    a reader that has stopped (``ftelab profiles | head -c 0``: the write meets a closed pipe)
+    ends quietly with status 0, as a Unix filter does."""
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-m", "ftelab", "profiles"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, bufsize=0)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # the reader is gone before ftelab writes anything
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 0 and "error" not in err and "Traceback" not in err
+
+
 def test_run_with_overrides(tmp_path: Path) -> None:
     """Oracle: the CLI contract: --tas-mps/--alt-m/--cg-x-mac set the trimmed initial condition."""
     out = tmp_path / "o.csv"
