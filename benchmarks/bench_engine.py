@@ -175,6 +175,19 @@ def batch_in_fresh_process(n: int, duration: float) -> tuple[float, float]:
     return float(out[0]), float(out[1])
 
 
+def independent_processes_rate(n: int, duration: float, processes: int) -> float:
+    """Aircraft-steps/s of ``processes`` one-thread batches of ``n`` aircraft each, run at the same
+    time in separate processes (nothing shared but the machine): the scaling this machine allows
+    this work, against which the parallel batch's is judged."""
+    code = (
+        "import sys; sys.path.insert(0, 'benchmarks'); import bench_engine as b; "
+        f"t, _ = b.bench_batch({n}, {duration}, threads=1); print(t)"
+    )
+    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, cwd=ROOT) for _ in range(processes)]
+    walls = [float(p.communicate()[0].split()[0]) for p in procs]
+    return sum(n * duration / DT / w for w in walls)
+
+
 def bench_jsbsim_steps() -> float | None:
     """JSBSim f16 steps/s in this process (60 s at 1/120 s from its trim), or None without jsbsim."""
     if not _has_jsbsim():
@@ -249,6 +262,13 @@ def main() -> None:
         f"  batch / single = {rate / single_rate:.2f} (goal >= 1.8 on 2 cores) = {rate1 / single_rate:.2f} (the batch path on one thread) "
         f"x {rate / rate1:.2f} (the parallel speed-up)"
     )
+    cores = os.cpu_count() or 1
+    if cores > 1:
+        free = independent_processes_rate(1000 // cores, batch_s, cores)
+        print(
+            f"  {cores} one-thread batches in {cores} processes at once: {free:,.0f} aircraft-steps/s = {free / single_rate:.2f} x one "
+            f"aircraft (the machine's own limit for this work; the parallel batch reaches {rate / free:.2f} of it)"
+        )
     t_big, rss_big = batch_in_fresh_process(10_000, 1.0)
     print(f"  batch N=10000:  {t_big:6.2f} s for 1 s simulated; peak memory of that whole process {rss_big:.0f} MB (goal < 1 GB)")
     jsb_rate = bench_jsbsim_steps()
