@@ -18,6 +18,8 @@ import pytest
 
 import console.app
 from console.app import ConsoleApp
+from console.dialogs import HelpDialog
+from console.keys import TABS
 from tests.console.recorded import RecordedLink
 
 SIZES = ((80, 24), (160, 48))
@@ -47,26 +49,41 @@ def recorded_app() -> ConsoleApp:
     return app
 
 
-async def settle(pilot: Any) -> None:
-    app = pilot.app
-    while not app.link.done.is_set():
+async def until(pilot: Any, predicate: Any, what: str) -> None:
+    for _ in range(400):  # 20 s
+        if predicate():
+            return
         await pilot.pause(0.05)
-    await pilot.pause(0.3)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def answered(app: ConsoleApp) -> bool:
+    """The recorded daemon's replies are in the panels that ask for them."""
+    env, failures = app.panels["environment"], app.panels["failures"]
+    return env.daemon_weather is not None and failures._listing_t is not None  # noqa: SLF001
+
+
+async def settle(pilot: Any) -> None:
+    """The whole recording in the store and the replies in the panels, then one repaint of the
+    numbers and plots, and the app idle (no fixed waits)."""
+    app = pilot.app
+    await until(pilot, app.link.done.is_set, "the recorded stream")
+    await until(pilot, lambda: app.store.latest is not None and app.store.catalogue != {}, "the last frame and the catalogue")
+    await until(pilot, lambda: answered(app), "the replies of the recorded daemon")
     app._tick_numbers()
     app._tick_plots()
-    await pilot.pause(0.2)
+    await pilot.pause()
 
 
 @pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
 @pytest.mark.parametrize("key", SCREENS, ids=("observer", "instruments", "views", "failures", "environment", "events"))
 def test_screen(snap_compare: Any, key: str, size: tuple[int, int]) -> None:
+    tab = TABS[int(key) - 1][0]
+
     async def before(pilot: Any) -> None:
-        await settle(pilot)
         await pilot.press(key)
-        await pilot.pause(0.4)  # the Failures and Environment screens ask the (recorded) daemon
-        pilot.app._tick_numbers()
-        pilot.app._tick_plots()
-        await pilot.pause(0.2)
+        await until(pilot, lambda: pilot.app.active_tab == tab, f"the {tab} screen")
+        await settle(pilot)
 
     assert snap_compare(recorded_app(), terminal_size=size, run_before=before)
 
@@ -75,6 +92,7 @@ def test_help_screen(snap_compare: Any) -> None:
     async def before(pilot: Any) -> None:
         await settle(pilot)
         await pilot.press("question_mark")
-        await pilot.pause(0.2)
+        await until(pilot, lambda: isinstance(pilot.app.screen, HelpDialog), "the help screen")
+        await pilot.pause()
 
     assert snap_compare(recorded_app(), terminal_size=(100, 40), run_before=before)
