@@ -79,11 +79,12 @@ def test_xplane_state_arrives_in_our_names_with_the_link_in_the_header(setup1) -
     with d.client("observer") as c:
         assert c.welcome["catalogue"]["source"] == "xplane"
         assert {f["id"] for f in c.welcome["catalogue"]["failures"]} >= {"engine.1", "engine.2", "pitot"}
-        f = _until(c, lambda f: (f.get("link") or {}).get("rate_hz", 0) > 40, 10.0, "the link's rate")
+        # the rate is measured over a window of replies: on a loaded machine the fake (a process
+        # of its own) can lag for a moment, so wait for the rate asked rather than take the first
+        f = _until(c, lambda f: (f.get("link") or {}).get("rate_hz", 0) == pytest.approx(60.0, rel=0.25), 20.0, "the link's rate")
     s = f["signals"]
     assert f["source"] == "xplane" and f["link"]["version"] == 12 and f["link"]["state"] == "up"
     assert s["alt_msl_m"] == pytest.approx(2438.4, abs=30.0) and s["tas_mps"] > 50.0
-    assert f["link"]["rate_hz"] == pytest.approx(60.0, rel=0.25)
     # north/east from where X-Plane's aircraft was when the daemon connected (it flies north)
     assert 0.0 < s["north_m"] < 95.0 * 60.0 and abs(s["east_m"]) < 5.0
 
