@@ -12,6 +12,10 @@ from typing import Any
 import pytest
 
 
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--long", action="store_true", help="the fuzz suites with ten times their examples")
+
+
 def _refuse(what: str) -> Any:
     def refuse(*_args: Any, **_kwargs: Any) -> Any:
         raise AssertionError(f"this test {what}: mark it live (pytest.mark.live), or test it without")
