@@ -69,8 +69,17 @@ TIME_SCALE = REGISTRY.command(
 SHUTDOWN = REGISTRY.command("shutdown", "stop the daemon (flushes the recording, tells the clients)", needs=cap.ANY_SOURCE)
 
 # ---------------------------------------------------------------- state changes
+# Physical ranges: every number a command takes has one, checked before anything changes (a value
+# the model cannot hold must be refused at the door, not overflow in the physics tick).
+EARTH_M = 2.0e7
+"""Half the Earth's circumference (m, WGS-84 meridian ~ 2.0004e7 m): no position on the local
+tangent plane is farther from its origin."""
+SIM_TIME_S = 1.0e7
+"""The longest simulated time a command may name (s, ~116 days)."""
+MAX_MASS_KG = 1.0e6
+"""More than any aircraft's payload or fuel (kg; an A380 carries ~2.5e5 kg of fuel)."""
 TAS = Arg("tas_mps", "number", "true airspeed", lo=1.0, hi=1500.0, unit="m/s")
-ALT = Arg("alt_m", "number", "altitude", lo=-400.0, hi=80000.0, unit="m")
+ALT = Arg("alt_m", "number", "altitude (the US 1976 atmosphere spans -5..86 km)", lo=-400.0, hi=80000.0, unit="m")
 RESET = REGISTRY.command("reset", "back to the scenario's initial condition", needs=cap.RESET)
 TRIM = REGISTRY.command(
     "trim",
@@ -88,8 +97,8 @@ REPOSITION = REGISTRY.command(
     ALT,
     TAS,
     Arg("heading_rad", "number", "true heading", lo=-2 * math.pi, hi=4 * math.pi, unit="rad"),
-    Arg("north_m", "number", "north position", unit="m"),
-    Arg("east_m", "number", "east position", unit="m"),
+    Arg("north_m", "number", "north position", lo=-EARTH_M, hi=EARTH_M, unit="m"),
+    Arg("east_m", "number", "east position", lo=-EARTH_M, hi=EARTH_M, unit="m"),
     needs=cap.REPOSITION,
 )
 SNAPSHOT_NAME = Arg("name", "string", "snapshot name", required=True, positional=True)
@@ -106,8 +115,8 @@ SNAPSHOT_DELETE = REGISTRY.command("snapshot_delete", "forget a snapshot", SNAPS
 LOADING = REGISTRY.command(
     "loading",
     "payload per station, fuel per tank, CG shift; out-of-limit loadings need confirm = true",
-    Arg("payload_kg", "mass_map", "station name -> kg", unit="kg"),
-    Arg("fuel_kg", "mass_map", "tank name -> kg", unit="kg"),
+    Arg("payload_kg", "mass_map", "station name -> kg", lo=0.0, hi=MAX_MASS_KG, unit="kg"),
+    Arg("fuel_kg", "mass_map", "tank name -> kg", lo=0.0, hi=MAX_MASS_KG, unit="kg"),
     Arg("cg_x_mac", "number", "move the CG to this fraction of the MAC", lo=-1.0, hi=2.0),
     Arg("confirm", "bool", "apply even if outside the profile's limits"),
     Arg("preview", "bool", "only compute mass, CG and violations"),
@@ -166,7 +175,7 @@ RECORD_STOP = REGISTRY.command(
 SEEK = REGISTRY.command(
     "seek",
     "jump to a time of the recording (replay)",
-    Arg("t_s", "number", "time", required=True, unit="s", positional=True),
+    Arg("t_s", "number", "time", required=True, lo=-SIM_TIME_S, hi=SIM_TIME_S, unit="s", positional=True),
     needs=cap.SEEK,
 )
 
@@ -181,15 +190,15 @@ FAIL = REGISTRY.command(
     Arg("position_rad", "number", "jam: surface position (default: where it is)", lo=-1.6, hi=1.6, unit="rad"),
     Arg("direction", "number", "hardover: +1 to the positive travel limit, -1 to the negative", lo=-1.0, hi=1.0),
     Arg("rate_radps", "number", "runaway_trim / drift: rate", lo=-0.5, hi=0.5, unit="rad/s"),
-    Arg("at_s", "number", "start at this sim time", lo=0.0, hi=1e7, unit="s"),
-    Arg("after_s", "number", "start after this delay", lo=0.0, hi=1e7, unit="s"),
+    Arg("at_s", "number", "start at this sim time", lo=0.0, hi=SIM_TIME_S, unit="s"),
+    Arg("after_s", "number", "start after this delay", lo=0.0, hi=SIM_TIME_S, unit="s"),
     Arg("signal", "string", "start when this signal crosses value", choices=CROSSING_SIGNALS),
-    Arg("value", "number", "the crossing value, in the SI unit of the signal"),
+    Arg("value", "number", "the crossing value, in the SI unit of the signal", lo=-SIM_TIME_S, hi=SIM_TIME_S),
     Arg("sense", "string", "crossing while the signal rises or falls", choices=("rising", "falling")),
     Arg("mtbf_s", "number", "start at random, mean time between failures", lo=1.0, hi=1e9, unit="s"),
     Arg("seed", "integer", "random start: seed", lo=0, hi=2**31),
-    Arg("until_s", "number", "end at this sim time", lo=0.0, hi=1e7, unit="s"),
-    Arg("for_s", "number", "end this long after it starts", lo=0.0, hi=1e7, unit="s"),
+    Arg("until_s", "number", "end at this sim time", lo=0.0, hi=SIM_TIME_S, unit="s"),
+    Arg("for_s", "number", "end this long after it starts", lo=0.0, hi=SIM_TIME_S, unit="s"),
     needs=cap.FAILURES,
     keyvalue=True,
 )
@@ -205,7 +214,7 @@ FAILURE_CLEAR_ALL = REGISTRY.command(
 FAILURE_DISARM = REGISTRY.command(
     "failure_disarm",
     "disarm one armed failure by its number",
-    Arg("uid", "integer", "its number (from failures)", required=True, lo=1, positional=True),
+    Arg("uid", "integer", "its number (from failures)", required=True, lo=1, hi=2**31, positional=True),
     needs=cap.FAILURES,
 )
 FAILURES = REGISTRY.command("failures", "armed failures (with the time to go) and active ones", role="observer", needs=cap.FAILURES)
@@ -247,8 +256,8 @@ STORM = REGISTRY.command(
     "storm",
     "place an Oseguera-Bowles microburst (downdraft and outflow) ahead of the aircraft or at a position; clear = true removes it",
     Arg("ahead_m", "number", "centre this far ahead along the ground track", lo=0.0, hi=100_000.0, unit="m", default=3000.0),
-    Arg("north_m", "number", "centre north position", unit="m"),
-    Arg("east_m", "number", "centre east position", unit="m"),
+    Arg("north_m", "number", "centre north position", lo=-EARTH_M, hi=EARTH_M, unit="m"),
+    Arg("east_m", "number", "centre east position", lo=-EARTH_M, hi=EARTH_M, unit="m"),
     Arg("radius_m", "number", "downdraft radius", lo=100.0, hi=10_000.0, unit="m", default=1000.0),
     Arg("u_max_mps", "number", "peak outflow", lo=0.0, hi=60.0, unit="m/s", default=20.0),
     Arg("z_star_m", "number", "depth of the outflow", lo=50.0, hi=5000.0, unit="m", default=600.0),

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import KW_ONLY, dataclass
+from dataclasses import KW_ONLY, dataclass, replace
 from typing import Generic, Literal
 
 from ftelab import wire
@@ -237,7 +237,8 @@ class Args:
         elif a.kind == "mass_map":
             if not isinstance(v, dict) or not all(isinstance(k, str) for k in v):
                 raise CommandError(wire.BAD_ARGS, f"{label} must be a map of name -> kg")
-            value = self._masses[a.name] = {k: _number(f"{label}.{k}", x, _KG) for k, x in v.items()}
+            kg = a if a.lo is not None else replace(a, lo=0.0)  # a mass is never negative
+            value = self._masses[a.name] = {k: _number(f"{label}.{k}", x, kg) for k, x in v.items()}
         elif a.kind == "map":
             if not isinstance(v, dict) or not _string_keyed(v):
                 raise CommandError(wire.BAD_ARGS, f"{label} must be a map (name -> value) whose maps all have string keys")
@@ -270,9 +271,6 @@ def _string_keyed(v: object, depth: int = 0) -> bool:
     if isinstance(v, list):
         return all(_string_keyed(x, depth + 1) for x in v)
     return True
-
-
-_KG = Arg("kg", "number", "", lo=0.0)
 
 
 def validate(spec: CommandSpec[StateSource], raw: Mapping[str, object]) -> Args:

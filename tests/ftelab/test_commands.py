@@ -101,3 +101,30 @@ def test_the_protocol_document_lists_the_registry() -> None:
 
     text = (ROOT / "docs" / "protocol.md").read_text()
     assert text[text.index(BEGIN) : text.index(END) + len(END)] == commands_markdown()
+
+
+def test_every_number_a_command_takes_has_a_physical_range() -> None:
+    """Oracle: the validation rule of docs/architecture.md (bad input is refused at the door and
+    changes nothing): every numeric argument of every command is bounded on both sides, so that a
+    value the model cannot hold (north_m = 1e308) is bad_args before the handler runs; positions
+    lie within the Earth's (|north|, |east| <= 2e7 m) and altitudes within the atmosphere's
+    (-5..86 km)."""
+    unbounded = [
+        f"{name}.{a.name}"
+        for name, spec in REGISTRY.items()
+        for a in spec.args
+        if a.kind in ("number", "integer", "numbers", "mass_map") and (a.lo is None or a.hi is None)
+    ]
+    assert unbounded == []
+    for name in ("storm", "reposition"):
+        for arg in ("north_m", "east_m"):
+            a = REGISTRY[name].arg(arg)
+            assert a.lo is not None and a.hi is not None and -2e7 <= a.lo and a.hi <= 2e7
+            for bad in (1e308, -1e308, 2.1e7):
+                with pytest.raises(CommandError) as err:
+                    validate(REGISTRY[name], {arg: bad})
+                assert err.value.code == "bad_args" and arg in err.value.message
+    for name, spec in REGISTRY.items():
+        for a in spec.args:
+            if a.unit == "m" and a.name.startswith("alt"):
+                assert a.lo is not None and a.hi is not None and -5000.0 <= a.lo and a.hi <= 86000.0, name
