@@ -19,7 +19,7 @@ from ftelab import __version__, wire
 from ftelab.daemon import capabilities as cap
 from ftelab.daemon import commands, dispatch
 from ftelab.daemon.capabilities import EventSource, Linked, Source, Stepping, WireMap
-from ftelab.daemon.clock import STOPPED, Clock
+from ftelab.daemon.clock import PHYSICS, STOPPED, Clock
 from ftelab.daemon.context import Desk
 from ftelab.daemon.controls import INPUTS, Pilot
 from ftelab.daemon.events import Alarm, AlarmBoard, Event, EventLog
@@ -34,6 +34,7 @@ from sim_core.errors import SimError
 
 if TYPE_CHECKING:
     from ftelab.inputs.joystick import JoystickInput
+    from sim_core.simulation import Snapshot
 
 log = logging.getLogger(__name__)
 
@@ -114,13 +115,17 @@ class Daemon:
             self._loop.add_signal_handler(sig, self.request_stop, f"signal {signal.Signals(sig).name}")
         self.events.emit("lifecycle", f"daemon started ({self.source.kind} source, {self.describe_source()})")
         physics = asyncio.create_task(self._physics_loop())
-        await self._stop.wait()
-        physics.cancel()
         try:
-            await physics
-        except asyncio.CancelledError:
-            pass
-        await self._shutdown()
+            await self._stop.wait()
+        finally:
+            physics.cancel()
+            try:
+                await physics
+            except asyncio.CancelledError:
+                pass
+            except Exception:  # noqa: BLE001 - the loop catches its faults; stopping must finish whatever it did
+                log.exception("the physics loop failed")
+            await self._shutdown()
         return 0
 
     def request_stop(self, reason: str = "shutdown") -> None:
@@ -194,27 +199,40 @@ class Daemon:
         next_tick = loop.time()
         self.pacer.anchor(next_tick)
         while True:
-            if self.pacer.max_mode and self.pacer.running:
-                self._advance(MAX_STEPS_PER_SLICE)
+            try:
+                if self.pacer.max_mode and self.pacer.running:
+                    self._advance(MAX_STEPS_PER_SLICE)
+                    now = loop.time()
+                    self._tick_housekeeping(now)
+                    await asyncio.sleep(0)
+                    next_tick = now
+                    self.pacer.anchor(now)
+                    continue
+                next_tick += self.pacer.tick_s
+                delay = next_tick - loop.time()
+                if delay > 0:
+                    await asyncio.sleep(delay)
                 now = loop.time()
+                lateness = now - next_tick
+                if lateness > self.pacer.tick_s:
+                    next_tick = now  # do not try to replay missed ticks
+                n = self.pacer.steps_due(now, lateness)
+                self._poll_inputs()
+                if n:
+                    self._advance(n)
                 self._tick_housekeeping(now)
-                await asyncio.sleep(0)
-                next_tick = now
-                self.pacer.anchor(now)
-                continue
-            next_tick += self.pacer.tick_s
-            delay = next_tick - loop.time()
-            if delay > 0:
-                await asyncio.sleep(delay)
-            now = loop.time()
-            lateness = now - next_tick
-            if lateness > self.pacer.tick_s:
-                next_tick = now  # do not try to replay missed ticks
-            n = self.pacer.steps_due(now, lateness)
-            self._poll_inputs()
-            if n:
-                self._advance(n)
-            self._tick_housekeeping(now)
+            except Exception as exc:  # noqa: BLE001 - a fault of a tick freezes the simulation, never the loop
+                self._physics_fault(exc)
+                await asyncio.sleep(self.pacer.tick_s)
+
+    def _physics_fault(self, exc: Exception) -> None:
+        """A tick raised: freeze the simulation under the ``physics`` alarm (logged once, with
+        its traceback) until a reset, a trim or a snapshot recall."""
+        what = f"{type(exc).__name__}: {exc}"
+        if self.clock.halted() is None:
+            log.error("the physics tick failed; the simulation is frozen until a reset or a snapshot recall", exc_info=exc)
+            self.events.emit("sim", f"simulation frozen: the physics tick failed ({what})", error=what)
+        self.clock.halt(PHYSICS, f"the physics tick failed ({what}); reset or recall a snapshot")
 
     def _advance(self, n: int) -> None:
         rec = self.recording.active
@@ -223,10 +241,11 @@ class Daemon:
         except SourceStopped as exc:
             if rec is not None and exc.rows.size:
                 rec.add(exc.rows)
-            self.pacer.running = False
-            self.alarms.raise_alarm(STOPPED, "critical", str(exc))
             self.events.emit("sim", f"simulation stopped: {exc}")
-            self._request_frames()
+            self.clock.halt(STOPPED, str(exc))
+            return
+        except Exception as exc:  # noqa: BLE001 - a fault of the physics freezes the simulation, never the loop
+            self._physics_fault(exc)
             return
         self.pacer.done(n)
         if rec is not None:
@@ -320,14 +339,17 @@ class Daemon:
 
     # ================================================================ commands
     def execute(self, session: Session, name: str, args: Mapping[str, object], command_id: int) -> WireMap:
+        saved = self._before_change(name)
         try:
             result = dispatch.run(commands.REGISTRY, self.desk, name, args=args, role=session.role)
         except commands.CommandError as exc:
             return wire.error_reply(command_id, exc.code, exc.message)
         except SimError as exc:
+            self._undo(name, saved)
             return wire.error_reply(command_id, wire.SIM_ERROR, str(exc))
         except Exception as exc:  # noqa: BLE001 - a bug must not take the daemon down
             log.exception("command %s failed", name)
+            self._undo(name, saved)
             return wire.error_reply(command_id, wire.INTERNAL, f"internal error in {name}: {type(exc).__name__}: {exc}")
         if commands.REGISTRY[name].role == "instructor" and not args.get("preview"):  # a preview changes nothing
             self.events.emit(
@@ -336,6 +358,24 @@ class Daemon:
             self.publish_source_events()
             self._request_frames()
         return wire.ok_reply(command_id, result)
+
+    def _before_change(self, name: str) -> Snapshot | None:
+        """The state before a changing command, so that one that fails (a handler's bug, the
+        engine's refusal half-way) is undone: a command that fails changes nothing."""
+        spec = commands.REGISTRY.get(name)
+        saving = cap.SNAPSHOT.of(self.source)
+        if spec is None or spec.role != "instructor" or saving is None:
+            return None
+        return saving.snapshot()
+
+    def _undo(self, name: str, saved: Snapshot | None) -> None:
+        saving = cap.SNAPSHOT.of(self.source)
+        if saved is None or saving is None:
+            return
+        try:
+            saving.restore(saved)
+        except Exception:  # noqa: BLE001 - the reply says the command failed; the log says the undo did too
+            log.exception("could not undo the failed command %s", name)
 
     # ================================================================ descriptions
     def catalogue(self) -> WireMap:

@@ -19,6 +19,11 @@ from ftelab.daemon.schema import CommandError
 RunState = Literal["running", "frozen", "stopped"]
 STOPPED = "sim_stopped"
 """The alarm raised when the source cannot go on (the engine diverged, the recording ended)."""
+PHYSICS = "physics"
+"""The alarm raised when the physics tick failed (a fault of ours, not of the flight): the
+simulation is frozen until a reset, a trim or a snapshot recall."""
+HALTS = (STOPPED, PHYSICS)
+"""The alarms that stop the simulation until the state jumps."""
 
 
 class Clock:
@@ -36,9 +41,19 @@ class Clock:
         self._wall_s = wall_s
         self._advance = advance
         self._publish = publish
+        self._resume = False
+        """Whether the clock ran when the simulation halted (a jump that ends the halt runs it again)."""
+
+    def halted(self) -> str | None:
+        """Why the simulation cannot go on (the message of a halting alarm), or ``None``."""
+        for alarm_id in HALTS:
+            message = self._alarms.message(alarm_id)
+            if message is not None:
+                return message
+        return None
 
     def state(self) -> RunState:
-        if STOPPED in self._alarms.alarms:
+        if self.halted() is not None:
             return "stopped"
         return "running" if self._pacer.running else "frozen"
 
@@ -49,7 +64,7 @@ class Clock:
         self._pacer.running = False
 
     def run(self) -> None:
-        stopped = self._alarms.message(STOPPED)
+        stopped = self.halted()
         if stopped is not None:
             raise CommandError(wire.UNAVAILABLE, f"the simulation stopped ({stopped}); reset, recall a snapshot or trim first")
         self._pacer.running = True
@@ -59,7 +74,7 @@ class Clock:
         """Freeze if running, run if frozen (a stopped simulation stays stopped)."""
         if self._pacer.running:
             self.freeze()
-        elif self._alarms.message(STOPPED) is None:
+        elif self.halted() is None:
             self.run()
         return self.state()
 
@@ -67,8 +82,9 @@ class Clock:
         """Advance ``n`` steps while frozen."""
         if self._pacer.running:
             raise CommandError(wire.UNAVAILABLE, "step needs the clock frozen: freeze first")
-        if STOPPED in self._alarms.alarms:
-            raise CommandError(wire.UNAVAILABLE, "the simulation stopped; reset, recall a snapshot or trim first")
+        stopped = self.halted()
+        if stopped is not None:
+            raise CommandError(wire.UNAVAILABLE, f"the simulation stopped ({stopped}); reset, recall a snapshot or trim first")
         self._advance(n)
         self._publish()
 
@@ -81,7 +97,21 @@ class Clock:
         self._pacer.anchor(self._wall_s())
         self._publish()
 
+    def halt(self, alarm_id: str, message: str) -> None:
+        """The simulation cannot go on: freeze it under a critical alarm (one of :data:`HALTS`)
+        until the state jumps."""
+        if self.halted() is None:
+            self._resume = self._pacer.running
+        self._pacer.running = False
+        if alarm_id not in self._alarms.alarms:
+            self._alarms.raise_alarm(alarm_id, "critical", message)
+        self._publish()
+
     def jumped(self) -> None:
-        """The state jumped (reset, trim, recall, seek): a stop is over, pacing starts afresh."""
-        self._alarms.clear_alarm(STOPPED)
+        """The state jumped (reset, trim, recall, seek): a halt is over (the clock runs again if it
+        ran when the simulation halted), pacing starts afresh."""
+        if self.halted() is not None:
+            for alarm_id in HALTS:
+                self._alarms.clear_alarm(alarm_id)
+            self._pacer.running, self._resume = self._resume or self._pacer.running, False
         self.anchor()

@@ -244,11 +244,15 @@ def test_bad_commands_change_nothing(inst: Client) -> None:
         ("loading", {"fuel_kg": {"nowhere": 1.0}}, "bad_args", "no fuel tank"),
         ("seek", {"t_s": 3.0}, "unavailable", "not available"),
         ("time_scale", {"scale": float("nan")}, "bad_args", "finite"),
+        ("storm", {"north_m": 1e308}, "bad_args", "north_m must be <= 2e+07"),
+        ("storm", {"east_m": -1e308}, "bad_args", "east_m must be >= -2e+07"),
+        ("reposition", {"north_m": 1e308}, "bad_args", "north_m must be <= 2e+07"),
     ):
         with pytest.raises(CommandError) as err:
             inst.command(name, **args)
         assert err.value.code == code and text in err.value.message, (name, err.value)
-    assert inst.command("status")["t_s"] == before
+    status = inst.command("status")
+    assert status["t_s"] == before and status["weather"]["storm"] is None and status["state"] == "frozen"
     inst.command("run")
 
 

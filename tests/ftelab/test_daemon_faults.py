@@ -1,0 +1,139 @@
+"""The daemon against faults of its own and hostile inputs: a command that fails changes nothing,
+a fault of the physics tick freezes the simulation under an alarm instead of killing the loop."""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Awaitable, Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ftelab.client import AsyncClient, CommandError
+from ftelab.daemon import handlers  # noqa: F401 - binds the handlers
+from ftelab.daemon.app import Daemon
+from ftelab.daemon.sources import EngineSource
+from sim_core.scenario import Scenario
+
+pytestmark = pytest.mark.live  # a daemon serving on a socket, in real time
+
+
+async def _until(what: str, ok: Callable[[], Awaitable[bool]], timeout: float = 10.0) -> None:
+    t_end = asyncio.get_running_loop().time() + timeout
+    while not await ok():
+        if asyncio.get_running_loop().time() > t_end:
+            raise AssertionError(f"timed out waiting for {what}")
+        await asyncio.sleep(0.02)
+
+
+def test_a_fault_of_the_physics_tick_freezes_under_an_alarm_until_a_reset(tmp_path: Path) -> None:
+    """Oracle: the robustness contract (a fault never kills the loop silently): an exception in
+    the physics tick raises the critical ``physics`` alarm, stops the simulation (status says
+    so, the error is in the events) while the loop keeps ticking and publishing; a snapshot
+    recall and a reset each bring it back and clear the alarm; stopping (what SIGTERM does)
+    still exits 0 and removes the socket."""
+    source = EngineSource("navion", Scenario())
+    daemon = Daemon(source, socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")
+    real_advance = source.advance
+    faults = {"left": 0}
+
+    def advance(n: int) -> np.ndarray:
+        if faults["left"]:
+            faults["left"] -= 1
+            raise OverflowError("math range error")
+        return real_advance(n)
+
+    source.advance = advance  # type: ignore[method-assign]
+    daemon._produce = advance
+
+    async def scenario() -> None:
+        served = asyncio.create_task(daemon.serve())
+        await _until("the socket", lambda: _true(daemon.socket_path.exists()))
+        c = await AsyncClient.connect(daemon.socket_path, role="instructor")
+        await c.subscribe(frames_hz=50.0, signals=["t_s"])
+        await c.command("snapshot_save", name="good")
+
+        async def status() -> dict:
+            return await c.command("status")
+
+        async def halted() -> bool:
+            s = await status()
+            return s["state"] == "stopped" and any(a["id"] == "physics" for a in s["alarms"])
+
+        for bring_back in ({"name": "snapshot_recall", "args": {"name": "good"}}, {"name": "reset", "args": {}}):
+            faults["left"] = 1
+            await _until("the physics alarm", halted)
+            s = await status()
+            alarm = next(a for a in s["alarms"] if a["id"] == "physics")
+            assert alarm["severity"] == "critical" and "OverflowError" in alarm["message"]
+            events = (await c.command("events", count=50))["events"]
+            assert any("OverflowError" in e["message"] and e["kind"] == "sim" for e in events)
+            ticks, t_frozen = s["pacing"]["ticks"], s["t_s"]
+            frame = await c.next_frame()
+            assert frame["state"] == "stopped"
+            await _until("more ticks", lambda: _more(status, ticks))
+            assert (await status())["t_s"] == t_frozen  # frozen: the physics does not run
+            with pytest.raises(CommandError) as err:
+                await c.command("run")
+            assert err.value.code == "unavailable"
+            await c.command(bring_back["name"], **bring_back["args"])  # type: ignore[arg-type]
+            s = await status()
+            assert s["state"] == "running" and not [a for a in s["alarms"] if a["id"] == "physics"]
+            t0 = s["t_s"]
+            await _until("time to move on", lambda: _later(status, t0))
+        await c.close()
+        daemon.request_stop("signal SIGTERM")
+        assert await asyncio.wait_for(served, 10.0) == 0
+
+    asyncio.run(scenario())
+    assert not daemon.socket_path.exists()
+
+
+async def _true(x: bool) -> bool:
+    return x
+
+
+async def _more(status: Callable[[], Awaitable[dict]], ticks: int) -> bool:
+    return (await status())["pacing"]["ticks"] > ticks + 5
+
+
+async def _later(status: Callable[[], Awaitable[dict]], t0: float) -> bool:
+    return (await status())["t_s"] > t0 + 0.05
+
+
+def test_a_command_that_fails_changes_nothing(tmp_path: Path) -> None:
+    """Oracle: the command contract (a command that fails changes nothing): a handler that raises
+    half-way (here the source's refresh after the storm was placed, as the OverflowError of a
+    storm at 1e308 m did) is answered ``internal`` and the state is what it was before it: no
+    storm, the physics still running."""
+    source = EngineSource("navion", Scenario())
+    daemon = Daemon(source, socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")
+
+    def broken_refresh() -> None:
+        raise OverflowError("math range error")
+
+    async def scenario() -> None:
+        served = asyncio.create_task(daemon.serve())
+        await _until("the socket", lambda: _true(daemon.socket_path.exists()))
+        c = await AsyncClient.connect(daemon.socket_path, role="instructor")
+        refresh = source.refresh
+        source.refresh = broken_refresh  # type: ignore[method-assign]
+        with pytest.raises(CommandError) as err:
+            await c.command("storm", north_m=1000.0, east_m=0.0)
+        source.refresh = refresh  # type: ignore[method-assign]
+        assert err.value.code == "internal"
+        got = await c.command("weather_get")
+        assert got["storm"] is None
+        t0 = (await c.command("status"))["t_s"]
+
+        async def later() -> bool:
+            s = await c.command("status")
+            return s["state"] == "running" and s["t_s"] > t0 + 0.05
+
+        await _until("time to move on", later)
+        await c.close()
+        daemon.request_stop("test over")
+        assert await asyncio.wait_for(served, 10.0) == 0
+
+    asyncio.run(scenario())
