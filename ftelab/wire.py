@@ -30,6 +30,12 @@ MAX_CLIENT_MESSAGE = 64 * 1024
 """Largest message a client may send (bytes, after the length prefix)."""
 MAX_DAEMON_MESSAGE = 4 * 1024 * 1024
 """Largest message the daemon sends (the catalogue is the biggest)."""
+MAX_DEPTH = 32
+"""Deepest nesting of maps and lists a client message may have (the message itself is level 1;
+the weather map, the deepest the commands take, needs 5).  Checked right after decoding, before
+anything walks the message (a thousand levels would exhaust Python's recursion in a repr)."""
+MAX_ID_LEN = 64
+"""Longest string id of a command or a ping (characters)."""
 
 Message = dict[str, Any]
 """A decoded message: a msgpack map whose fields (docs/protocol.md) a receiver checks before use."""
@@ -136,9 +142,33 @@ def _unpack(body: bytes) -> Message | WireError:
     return obj
 
 
+def depth(obj: object, limit: int = MAX_DEPTH) -> int:
+    """How deeply maps and lists nest in ``obj`` (a scalar is 0, ``{}`` is 1), counted without
+    recursion and only up to ``limit + 1`` (deeper is not looked at)."""
+    deepest = 0
+    todo: list[tuple[object, int]] = [(obj, 1)]
+    while todo:
+        x, level = todo.pop()
+        if not isinstance(x, (dict, list)):
+            continue
+        deepest = max(deepest, level)
+        if level > limit:
+            return deepest
+        todo.extend((v, level + 1) for v in (x.values() if isinstance(x, dict) else x))
+    return deepest
+
+
+def is_id(v: object) -> bool:
+    """A command's or a ping's id: an integer (not a bool) or a string of at most :data:`MAX_ID_LEN`."""
+    return (isinstance(v, int) and not isinstance(v, bool)) or (isinstance(v, str) and len(v) <= MAX_ID_LEN)
+
+
 def check_client_message(msg: Message) -> Message:
     """Validate a decoded client message; raises :class:`ProtocolViolation`.  Returns it."""
     kind = msg["type"]
+    if depth(msg) > MAX_DEPTH:
+        code = BAD_ARGS if kind == "command" and is_id(msg.get("id")) else BAD_MESSAGE
+        raise ProtocolViolation(code, f"a {kind} message may nest maps and lists at most {MAX_DEPTH} levels deep")
     if kind not in CLIENT_TYPES:
         raise ProtocolViolation(BAD_MESSAGE, f"unknown message type {kind!r}; clients send {', '.join(CLIENT_TYPES)}")
     if kind == "hello":
@@ -160,20 +190,24 @@ def check_client_message(msg: Message) -> Message:
             if key in msg and not isinstance(msg[key], bool):
                 raise ProtocolViolation(BAD_MESSAGE, f"subscribe '{key}' must be true or false")
     elif kind == "command":
-        if not isinstance(msg.get("id"), int) or isinstance(msg.get("id"), bool):
-            raise ProtocolViolation(BAD_MESSAGE, "a command needs an integer 'id'")
+        if not is_id(msg.get("id")):
+            raise ProtocolViolation(BAD_MESSAGE, f"a command needs an 'id': an integer or a string of at most {MAX_ID_LEN} characters")
         if not isinstance(msg.get("name"), str):
             raise ProtocolViolation(BAD_MESSAGE, "a command needs a string 'name'")
         if not isinstance(msg.get("args", {}), dict):
             raise ProtocolViolation(BAD_MESSAGE, "command 'args' must be a map")
-    elif kind == "ping" and "id" in msg and (not isinstance(msg["id"], int) or isinstance(msg["id"], bool)):
-        raise ProtocolViolation(BAD_MESSAGE, "ping 'id' must be an integer")
+    elif kind == "ping" and "id" in msg and not is_id(msg["id"]):
+        raise ProtocolViolation(BAD_MESSAGE, f"ping 'id' must be an integer or a string of at most {MAX_ID_LEN} characters")
     return msg
 
 
-def ok_reply(command_id: int, result: Mapping[str, object] | None = None) -> dict[str, object]:
+CommandId = int | str
+"""A command's id, echoed in its reply."""
+
+
+def ok_reply(command_id: CommandId, result: Mapping[str, object] | None = None) -> dict[str, object]:
     return {"type": "reply", "id": command_id, "ok": True, "result": result or {}}
 
 
-def error_reply(command_id: int | None, code: str, message: str) -> dict[str, object]:
+def error_reply(command_id: CommandId | None, code: str, message: str) -> dict[str, object]:
     return {"type": "reply", "id": command_id, "ok": False, "error": {"code": code, "message": message}}

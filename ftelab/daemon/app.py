@@ -338,7 +338,7 @@ class Daemon:
         return linked.link_stats() if linked is not None else None
 
     # ================================================================ commands
-    def execute(self, session: Session, name: str, args: Mapping[str, object], command_id: int) -> WireMap:
+    def execute(self, session: Session, name: str, args: Mapping[str, object], command_id: wire.CommandId) -> WireMap:
         saved = self._before_change(name)
         try:
             result = dispatch.run(commands.REGISTRY, self.desk, name, args=args, role=session.role)

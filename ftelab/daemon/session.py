@@ -10,6 +10,7 @@ codec) and in rate (a token bucket).
 from __future__ import annotations
 
 import asyncio
+import hmac
 import logging
 import time
 from collections.abc import Mapping
@@ -27,6 +28,28 @@ RATE_PER_S = 200.0
 BURST = 400.0
 MAX_BAD_MESSAGES = 50
 HELLO_TIMEOUT_S = 10.0
+"""From connecting to the hello, in all (not per read: a byte every few seconds does not extend it)."""
+REJECT_LOG_EVERY_S = 1.0
+"""At most one log line per client in this time for the messages refused (the rest are counted)."""
+
+
+class RejectLog:
+    """One log line per refused message, at most one per :data:`REJECT_LOG_EVERY_S` (a flood of
+    bad messages must not flood the log); the line says how many were not logged since."""
+
+    def __init__(self, label: str) -> None:
+        self.label = label
+        self._last = -REJECT_LOG_EVERY_S
+        self._quiet = 0
+
+    def refused(self, code: str, message: str) -> None:
+        now = time.monotonic()
+        if now - self._last < REJECT_LOG_EVERY_S:
+            self._quiet += 1
+            return
+        more = f" (and {self._quiet} more refused since)" if self._quiet else ""
+        log.warning("refused a message from %s: %s: %s%s", self.label, code, message[:200], more)
+        self._last, self._quiet = now, 0
 
 
 class Host(Surroundings, Protocol):
@@ -35,7 +58,7 @@ class Host(Surroundings, Protocol):
     @property
     def tcp_token(self) -> str | None: ...
 
-    def execute(self, session: "Session", name: str, args: Mapping[str, object], command_id: int) -> WireMap: ...
+    def execute(self, session: "Session", name: str, args: Mapping[str, object], command_id: wire.CommandId) -> WireMap: ...
 
     def welcome(self, session: "Session") -> WireMap: ...
 
@@ -66,6 +89,7 @@ class Session:
         self._tokens = BURST
         self._last_refill = time.monotonic()
         self.decoder = wire.Decoder(wire.MAX_CLIENT_MESSAGE)
+        self._rejects = RejectLog(peer)
 
     # --- output --------------------------------------------------------------------------
     def send(self, message: Mapping[str, object]) -> None:
@@ -142,13 +166,14 @@ class Session:
         return True
 
     async def reader_task(self) -> None:
+        hello_by = asyncio.get_running_loop().time() + HELLO_TIMEOUT_S
         try:
             while not self._closing:
-                timeout = None if self.greeted else HELLO_TIMEOUT_S
+                timeout = None if self.greeted else max(0.0, hello_by - asyncio.get_running_loop().time())
                 try:
                     data = await asyncio.wait_for(self.reader.read(65536), timeout)
                 except asyncio.TimeoutError:
-                    self.close("no hello within 10 s")
+                    self.close(f"no hello within {HELLO_TIMEOUT_S:.0f} s")
                     break
                 if not data:
                     break
@@ -172,6 +197,7 @@ class Session:
 
     def _bad(self, code: str, message: str) -> None:
         self.bad_messages += 1
+        self._rejects.refused(code, message)
         self.send({"type": "error", "code": code, "message": message})
         if self.bad_messages > MAX_BAD_MESSAGES:
             self.close(f"more than {MAX_BAD_MESSAGES} malformed messages")
@@ -180,7 +206,8 @@ class Session:
         try:
             wire.check_client_message(msg)
         except wire.ProtocolViolation as exc:
-            if msg.get("type") == "command" and isinstance(msg.get("id"), int):
+            if msg.get("type") == "command" and wire.is_id(msg.get("id")):
+                self._rejects.refused(exc.code, exc.message)
                 self.send(wire.error_reply(msg["id"], exc.code, exc.message))
             else:
                 self._bad(exc.code, exc.message)
@@ -190,9 +217,13 @@ class Session:
             self._bad(wire.NOT_HELLO, "send hello first")
             return
         if not self._rate_ok():
+            why = f"more than {RATE_PER_S:.0f} messages per second"
             if kind == "command":
-                self.send(wire.error_reply(msg["id"], wire.RATE_LIMITED, f"more than {RATE_PER_S:.0f} messages per second"))
-            return
+                self.send(wire.error_reply(msg["id"], wire.RATE_LIMITED, why))
+            elif kind != "bye":
+                self.send({"type": "error", "code": wire.RATE_LIMITED, "message": f"{kind} dropped: {why}", **_echo_id(msg)})
+            if kind != "bye":
+                return
         if kind == "hello":
             self._hello(msg)
         elif kind == "subscribe":
@@ -218,7 +249,7 @@ class Session:
             )
             self.close("protocol version mismatch")
             return
-        if self.transport == "tcp" and msg.get("token") != self.daemon.tcp_token:
+        if self.transport == "tcp" and not _token_ok(msg.get("token"), self.daemon.tcp_token):
             self.send({"type": "error", "code": wire.BAD_TOKEN, "message": "a TCP connection needs the daemon's token"})
             self.close("bad token")
             return
@@ -251,3 +282,13 @@ class Session:
         if self.want_alarms:
             for alarm in self.daemon.alarms.active():
                 self.send(alarm)
+
+
+def _token_ok(given: object, expected: str | None) -> bool:
+    """The TCP token, compared in constant time (a timing attack cannot find it byte by byte)."""
+    return isinstance(given, str) and expected is not None and hmac.compare_digest(given.encode(), expected.encode())
+
+
+def _echo_id(msg: wire.Message) -> dict[str, object]:
+    """A ping's id for the error that answers it (``{}`` when it had none)."""
+    return {"id": msg["id"]} if "id" in msg else {}

@@ -137,3 +137,62 @@ def test_a_command_that_fails_changes_nothing(tmp_path: Path) -> None:
         assert await asyncio.wait_for(served, 10.0) == 0
 
     asyncio.run(scenario())
+
+
+def test_the_hello_deadline_is_in_all_not_per_read(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Oracle: docs/protocol.md's hello deadline (here shortened from 10 s to 1 s): a client that
+    trickles a byte of its hello every 0.3 s is dropped with a goodbye once the deadline has
+    passed since it connected, not kept as long as it keeps trickling."""
+    from ftelab import wire
+    from ftelab.daemon import session
+
+    monkeypatch.setattr(session, "HELLO_TIMEOUT_S", 1.0)
+    daemon = Daemon(EngineSource("navion", Scenario()), socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")
+
+    async def scenario() -> float:
+        served = asyncio.create_task(daemon.serve())
+        await _until("the socket", lambda: _true(daemon.socket_path.exists()))
+        loop = asyncio.get_running_loop()
+        reader, writer = await asyncio.open_unix_connection(str(daemon.socket_path))
+        t0 = loop.time()
+        hello = wire.encode({"type": "hello", "protocol": 1})
+
+        async def trickle() -> None:
+            for i in range(len(hello) - 1):  # never the last byte
+                writer.write(hello[i : i + 1])
+                await asyncio.sleep(0.3)
+
+        dribbling = asyncio.create_task(trickle())
+        got = b""
+        while chunk := await asyncio.wait_for(reader.read(65536), 10.0):
+            got += chunk
+        took = loop.time() - t0
+        dribbling.cancel()
+        writer.close()
+        msgs = [m for m in wire.Decoder(wire.MAX_DAEMON_MESSAGE).feed(got) if isinstance(m, dict)]
+        assert msgs and msgs[-1]["type"] == "goodbye" and "no hello" in msgs[-1]["reason"]
+        daemon.request_stop("test over")
+        assert await asyncio.wait_for(served, 10.0) == 0
+        return took
+
+    assert 0.9 < asyncio.run(scenario()) < 2.0
+
+
+def test_the_tcp_token_is_compared_in_constant_time(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Oracle: the TCP token is a secret: it is compared with hmac.compare_digest (no early exit
+    on the first differing byte); a missing or non-string token is refused."""
+    import hmac
+
+    from ftelab.daemon import session
+
+    calls: list[tuple[bytes, bytes]] = []
+    real = hmac.compare_digest
+
+    def spy(a: bytes, b: bytes) -> bool:
+        calls.append((a, b))
+        return real(a, b)
+
+    monkeypatch.setattr(session.hmac, "compare_digest", spy)
+    assert session._token_ok("sesame", "sesame") and not session._token_ok("sesamf", "sesame")
+    assert calls == [(b"sesame", b"sesame"), (b"sesamf", b"sesame")]
+    assert not session._token_ok(None, "sesame") and not session._token_ok(1, "sesame") and not session._token_ok("x", None)

@@ -72,16 +72,60 @@ def test_garbage_gets_errors_and_the_daemon_stays_up(daemon: DaemonProcess) -> N
     s.sendall(wire.HEADER.pack(len(msgpack.packb([1, 2]))) + msgpack.packb([1, 2]))
     s.sendall(wire.encode({"no": "type"}))
     s.sendall(wire.encode({"type": "teleport"}))
-    s.sendall(wire.encode({"type": "command", "id": "x", "name": "freeze"}))
+    s.sendall(wire.encode({"type": "command", "id": True, "name": "freeze"}))
     s.sendall(wire.encode({"type": "command", "id": 7, "name": "step", "args": {"n": [1]}}))
     msgs = _read_msgs(s, 5)
     assert [m.get("code") or m["error"]["code"] for m in msgs] == ["bad_message"] * 4 + ["bad_args"]
+    assert msgs[3]["type"] == "error" and "id" not in msgs[3]  # id true is not an id: not echoed
     s.sendall(wire.encode({"type": "command", "id": 8, "name": "status", "args": {}}))
     assert _read_msgs(s, 1)[0]["ok"] is True
     s.close()
     t0 = _alive(daemon)
     time.sleep(0.2)
     assert _alive(daemon) > t0
+
+
+def test_deep_nesting_is_bad_args_and_one_log_line(daemon: DaemonProcess) -> None:
+    """Oracle: docs/protocol.md's nesting limit: a command whose arguments nest 900 or 1000 levels
+    deep is answered bad_args naming the limit (32 levels), not internal; a hundred of them add
+    a few rate-limited log lines, no traceback; the connection and the daemon carry on."""
+    s = _raw(daemon)
+    s.sendall(wire.encode({"type": "hello", "protocol": 1, "role": "instructor"}))
+    assert _read_msgs(s, 1)[0]["type"] == "welcome"
+    log_before = daemon.text()
+    for levels in (900, 1000):
+        nested: object = 0
+        for _ in range(levels):
+            nested = [nested]
+        s.sendall(wire.encode({"type": "command", "id": levels, "name": "weather", "args": {"weather": nested}}))
+        (reply,) = _read_msgs(s, 1)
+        assert reply["id"] == levels and reply["error"]["code"] == "bad_args" and "32 levels" in reply["error"]["message"]
+    s.sendall(b"".join(wire.encode({"type": "command", "id": i, "name": "weather", "args": {"weather": nested}}) for i in range(100)))
+    s.sendall(wire.encode({"type": "command", "id": "last", "name": "status"}))
+    replies = _read_msgs(s, 101)
+    assert [r["error"]["code"] for r in replies[:100]] == ["bad_args"] * 100 and replies[100]["id"] == "last" and replies[100]["ok"]
+    added = daemon.text()[len(log_before) :]
+    assert "Traceback" not in added and "RecursionError" not in added
+    assert 1 <= added.count("refused a message") <= 5
+    s.close()
+    _alive(daemon)
+
+
+def test_over_the_rate_limit_every_message_is_answered(daemon: DaemonProcess) -> None:
+    """Oracle: docs/protocol.md's rate limit (200/s, bursts of 400): beyond it a command gets
+    rate_limited, and so do a ping and a subscribe (an error naming it, with the ping's id):
+    every message gets an answer."""
+    s = _raw(daemon)
+    s.sendall(wire.encode({"type": "hello", "protocol": 1}))
+    assert _read_msgs(s, 1)[0]["type"] == "welcome"
+    burst = [wire.encode({"type": "ping", "id": i}) for i in range(500)]
+    s.sendall(b"".join(burst) + wire.encode({"type": "subscribe", "frames_hz": 0.0}))
+    msgs = [m for m in _read_msgs(s, 501) if m["type"] != "frame"]
+    assert len(msgs) == 501
+    limited = [m for m in msgs if m.get("code") == "rate_limited"]
+    assert limited and msgs[-1]["code"] == "rate_limited" and "subscribe" in msgs[-1]["message"]
+    assert {m["id"] for m in msgs if m["type"] == "pong"} | {m["id"] for m in limited[:-1]} == set(range(500))
+    s.close()
 
 
 def test_huge_message_is_refused(daemon: DaemonProcess) -> None:

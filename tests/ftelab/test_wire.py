@@ -62,7 +62,11 @@ def test_oversized_frames_are_skipped() -> None:
         ({"type": "hello", "protocol": 1, "role": "admin"}, "role must be one of"),
         ({"type": "subscribe", "frames_hz": -1}, "0..1000"),
         ({"type": "subscribe", "signals": "alt"}, "list of signal names"),
-        ({"type": "command", "name": "freeze"}, "integer 'id'"),
+        ({"type": "command", "name": "freeze"}, "needs an 'id'"),
+        ({"type": "command", "id": True, "name": "freeze"}, "needs an 'id': an integer or a string"),
+        ({"type": "command", "id": "x" * 65, "name": "freeze"}, "at most 64 characters"),
+        ({"type": "command", "id": 1.5, "name": "freeze"}, "needs an 'id'"),
+        ({"type": "ping", "id": True}, "ping 'id' must be"),
         ({"type": "command", "id": 1, "name": "x", "args": [1]}, "'args' must be a map"),
         ({"type": "shout"}, "unknown message type"),
     ],
@@ -71,6 +75,38 @@ def test_client_message_validation(msg: dict, text: str) -> None:
     """Oracle: docs/protocol.md's message definitions."""
     with pytest.raises(wire.ProtocolViolation, match=text):
         wire.check_client_message(msg)
+
+
+def test_ids_are_integers_or_short_strings() -> None:
+    """Oracle: docs/protocol.md's command: an id is an int or a string of at most 64 characters."""
+    for ok in (0, -3, 2**40, "a", "x" * 64):
+        assert wire.check_client_message({"type": "command", "id": ok, "name": "status"})["id"] == ok
+
+
+@pytest.mark.parametrize("levels", [33, 900, 1000])
+def test_deep_nesting_is_refused_at_the_door(levels: int) -> None:
+    """Oracle: docs/protocol.md's nesting limit (32 levels): a command nested deeper, however deep
+    (a thousand levels once ran into Python's recursion limit in a repr), decodes and is refused
+    bad_args naming the limit, without recursion; other messages bad_message; 32 levels pass."""
+    nested: object = 0
+    for _ in range(levels - 2):
+        nested = [nested]
+    cmd = {"type": "command", "id": 1, "name": "weather", "args": {"weather": nested}}
+    for item in wire.Decoder().feed(wire.encode(cmd)):
+        if isinstance(item, wire.WireError):  # msgpack's own stack limit (1024 levels) refuses it first
+            assert levels > 1000 and item.code == "bad_message"
+            continue
+        with pytest.raises(wire.ProtocolViolation, match="at most 32 levels") as err:
+            wire.check_client_message(item)
+        assert err.value.code == "bad_args"
+    with pytest.raises(wire.ProtocolViolation) as err:
+        wire.check_client_message({"type": "subscribe", "signals": nested})
+    assert err.value.code == "bad_message"
+    ok: object = 0
+    for _ in range(30):
+        ok = [ok]
+    assert wire.depth({"type": "command", "args": {"x": ok}}) == 32
+    wire.check_client_message({"type": "command", "id": 1, "name": "x", "args": {"x": ok}})
 
 
 def test_numpy_values_are_sent_as_numbers() -> None:
