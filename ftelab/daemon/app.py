@@ -220,6 +220,8 @@ class Daemon:
                 self._poll_inputs()
                 if n:
                     self._advance(n)
+                else:
+                    self.clock.work()  # a step command's next slice, while frozen
                 self._tick_housekeeping(now)
             except Exception as exc:  # noqa: BLE001 - a fault of a tick freezes the simulation, never the loop
                 self._physics_fault(exc)
@@ -404,6 +406,7 @@ class Daemon:
             "source": self.source.kind,
             "description": self.describe_source(),
             "pacing": self.pacer.summary(),
+            "pending_steps": self.clock.pending_steps,
             "recording": self.recording.summary(),
             "clients": [
                 {

@@ -24,6 +24,11 @@ PHYSICS = "physics"
 simulation is frozen until a reset, a trim or a snapshot recall."""
 HALTS = (STOPPED, PHYSICS)
 """The alarms that stop the simulation until the state jumps."""
+STEP_SLICE = 120
+"""Physics steps run between checks of the wall clock while a step command is worked off."""
+STEP_BUDGET = 0.5
+"""The share of a tick's wall time a step command's slices may take (the rest is the loop's:
+frames, commands, other clients), so that a long step never blocks the daemon."""
 
 
 class Clock:
@@ -42,6 +47,8 @@ class Clock:
         self._advance = advance
         self._publish = publish
         self._resume = False
+        self._pending = 0
+        """Steps of a step command still to run (worked off in slices at each tick)."""
         """Whether the clock ran when the simulation halted (a jump that ends the halt runs it again)."""
 
     def halted(self) -> str | None:
@@ -68,6 +75,7 @@ class Clock:
         if stopped is not None:
             raise CommandError(wire.UNAVAILABLE, f"the simulation stopped ({stopped}); reset, recall a snapshot or trim first")
         self._pacer.running = True
+        self._pending = 0  # running supersedes a step in progress
         self.anchor()
 
     def toggle(self) -> RunState:
@@ -78,14 +86,35 @@ class Clock:
             self.run()
         return self.state()
 
+    @property
+    def pending_steps(self) -> int:
+        """Steps of a step command not yet run."""
+        return self._pending
+
     def step(self, n: int) -> None:
-        """Advance ``n`` steps while frozen."""
+        """Advance ``n`` steps while frozen: as many as fit in a share of a tick now, the rest in
+        slices between the loop's ticks (:meth:`work`), so that frames and commands go on."""
         if self._pacer.running:
             raise CommandError(wire.UNAVAILABLE, "step needs the clock frozen: freeze first")
         stopped = self.halted()
         if stopped is not None:
             raise CommandError(wire.UNAVAILABLE, f"the simulation stopped ({stopped}); reset, recall a snapshot or trim first")
-        self._advance(n)
+        if self._pending:
+            raise CommandError(wire.UNAVAILABLE, f"a step is in progress ({self._pending} steps to go): wait for it, or run or reset")
+        self._pending = n
+        self.work()
+
+    def work(self) -> None:
+        """Run pending steps of a step command for at most :data:`STEP_BUDGET` of a tick."""
+        if not self._pending:
+            return
+        t_end = self._wall_s() + STEP_BUDGET * self._pacer.tick_s
+        while self._pending:
+            k = min(self._pending, STEP_SLICE)
+            self._advance(k)
+            self._pending = 0 if self.halted() is not None else self._pending - k
+            if self._wall_s() >= t_end:
+                break
         self._publish()
 
     def set_scale(self, scale: float | None) -> None:
@@ -110,6 +139,7 @@ class Clock:
     def jumped(self) -> None:
         """The state jumped (reset, trim, recall, seek): a halt is over (the clock runs again if it
         ran when the simulation halted), pacing starts afresh."""
+        self._pending = 0
         if self.halted() is not None:
             for alarm_id in HALTS:
                 self._alarms.clear_alarm(alarm_id)

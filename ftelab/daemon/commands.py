@@ -55,7 +55,7 @@ FREEZE = REGISTRY.command("freeze", "stop the clock (frames keep coming)", needs
 RUN = REGISTRY.command("run", "restart the clock", needs=cap.STEP)
 STEP = REGISTRY.command(
     "step",
-    "advance N physics steps while frozen",
+    "advance N physics steps while frozen (a long step runs in slices between frames: the reply says how many are pending)",
     Arg("n", "integer", "number of steps", required=True, lo=1, hi=1_000_000, positional=True),
     needs=cap.STEP,
 )

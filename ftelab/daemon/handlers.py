@@ -71,7 +71,7 @@ def run(d: ClockDesk, a: Args) -> WireMap:
 @on_desk(c.STEP)
 def step(d: ClockDesk, a: Args) -> WireMap:
     d.clock.step(a.integer("n"))
-    return {"t_s": d.source.time_s(), "steps": a.integer("n")}
+    return {"t_s": d.source.time_s(), "steps": a.integer("n"), "pending_steps": d.clock.pending_steps}
 
 
 @on_desk(c.TIME_SCALE)

@@ -22,6 +22,9 @@ class PacingStats:
     overruns: int = 0
     slipped_s: float = 0.0
     """Simulated time given up by re-anchoring after overruns."""
+    missed_ticks: int = 0
+    """Ticks the loop did not wake for at all (something held it for longer than a tick),
+    running or frozen."""
 
 
 class Pacer:
@@ -66,14 +69,19 @@ class Pacer:
         st = self.stats
         st.ticks += 1
         self._lateness.append(max(0.0, lateness))
-        if not self.running:
+        excused, self._excused = self._excused, False
+        if excused:
+            lateness = 0.0
+        if lateness > self.tick_s:
+            st.missed_ticks += math.floor(lateness / self.tick_s)
+        if not self.running:  # frozen, a tick is still missed when the loop wakes late (a command held it)
+            if lateness > self.tick_s:
+                st.overruns += 1
             return 0
         target = self._anchor_steps + math.floor((now - self._anchor_wall) * self.scale / self.dt + 1e-9)
         due = target - self._steps
         limit = max(1, math.ceil(MAX_CATCH_UP_TICKS * self.tick_s * self.scale / self.dt))
-        excused, self._excused = self._excused, False
         if excused:
-            lateness = 0.0
             due = min(due, limit)
         if lateness > self.tick_s or due > limit:
             st.overruns += 1
@@ -102,6 +110,7 @@ class Pacer:
             "ticks": self.stats.ticks,
             "overruns": self.stats.overruns,
             "slipped_s": self.stats.slipped_s,
+            "missed_ticks": self.stats.missed_ticks,
             "jitter_p50_ms": p50,
             "jitter_p99_ms": p99,
         }

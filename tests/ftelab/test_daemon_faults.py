@@ -196,3 +196,59 @@ def test_the_tcp_token_is_compared_in_constant_time(monkeypatch: pytest.MonkeyPa
     assert session._token_ok("sesame", "sesame") and not session._token_ok("sesamf", "sesame")
     assert calls == [(b"sesame", b"sesame"), (b"sesamf", b"sesame")]
     assert not session._token_ok(None, "sesame") and not session._token_ok(1, "sesame") and not session._token_ok("x", None)
+
+
+def test_a_tick_missed_while_frozen_is_counted() -> None:
+    """Oracle: the pacing contract (ftelab/daemon/pacing.py): a tick that wakes more than a tick
+    late is an overrun, frozen or running, and the ticks it did not wake for are counted."""
+    from ftelab.daemon.pacing import Pacer
+
+    p = Pacer(1.0 / 120.0)
+    p.running = False
+    p.anchor(0.0)
+    p.steps_due(0.01, 0.0)  # the excused first tick after an anchor
+    assert p.steps_due(8.32, 8.31) == 0
+    assert p.stats.overruns == 1 and p.stats.missed_ticks == int(8.31 * 120)
+
+
+def test_a_long_step_runs_in_slices_between_frames(tmp_path: Path) -> None:
+    """Oracle: the run-control contract and the daemon's first rule (nothing blocks the loop): a
+    step of 200 000 steps (1 667 s of flight, ~2 s of work) answers at once with the steps still
+    pending, a 60 Hz observer keeps receiving frames (no gap over 0.25 s) while simulated time
+    advances frozen, another step meanwhile is refused, and the step ends at exactly n dt."""
+    source = EngineSource("navion", Scenario())
+    daemon = Daemon(source, socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")
+    n = 200_000
+
+    async def scenario() -> None:
+        served = asyncio.create_task(daemon.serve())
+        await _until("the socket", lambda: _true(daemon.socket_path.exists()))
+        c = await AsyncClient.connect(daemon.socket_path, role="instructor")
+        obs = await AsyncClient.connect(daemon.socket_path, role="observer")
+        await obs.subscribe(frames_hz=60.0, signals=["t_s"])
+        await c.command("freeze")
+        t0 = (await c.command("status"))["t_s"]
+        loop = asyncio.get_running_loop()
+        sent = loop.time()
+        reply = await c.command("step", n=n)
+        assert loop.time() - sent < 0.5 and reply["pending_steps"] > 0
+        with pytest.raises(CommandError) as err:
+            await c.command("step", n=1)
+        assert err.value.code == "unavailable" and "in progress" in err.value.message
+        gaps, last, seen = [], loop.time(), []
+        while (await c.command("status"))["pending_steps"] and len(seen) < 2000:
+            f = await obs.next_frame()
+            now = loop.time()
+            gaps.append(now - last)
+            last = now
+            seen.append(f["t_s"])
+        assert max(gaps) < 0.25, max(gaps)
+        assert seen[-1] > seen[0] and all(f["state"] == "frozen" for f in [await obs.next_frame()])
+        s = await c.command("status")
+        assert s["pending_steps"] == 0 and s["t_s"] == pytest.approx(t0 + n * source.dt, abs=1e-6)
+        await c.close()
+        await obs.close()
+        daemon.request_stop("test over")
+        assert await asyncio.wait_for(served, 10.0) == 0
+
+    asyncio.run(scenario())
