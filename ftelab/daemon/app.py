@@ -135,7 +135,10 @@ class Daemon:
     async def _shutdown(self) -> None:
         reason = self.stopped_reason or "shutdown"
         if self.recording.active is not None:
-            self.recording.stop()
+            try:
+                self.recording.stop()
+            except Exception:  # noqa: BLE001 - stopping must still close the clients and remove the socket
+                log.exception("stopping the recording")
         closing: list[cap.Closing] = [*self.peers, *([self.source] if isinstance(self.source, cap.Closing) else [])]
         for peer in closing:
             try:

@@ -70,8 +70,8 @@ def test_a_fault_of_the_physics_tick_freezes_under_an_alarm_until_a_reset(tmp_pa
             events = (await c.command("events", count=50))["events"]
             assert any("OverflowError" in e["message"] and e["kind"] == "sim" for e in events)
             ticks, t_frozen = s["pacing"]["ticks"], s["t_s"]
-            frame = await c.next_frame()
-            assert frame["state"] == "stopped"
+            states = [(await c.next_frame())["state"] for _ in range(3)]  # one offered before the halt may still be on its way
+            assert states[-1] == "stopped", states
             await _until("more ticks", lambda: _more(status, ticks))
             assert (await status())["t_s"] == t_frozen  # frozen: the physics does not run
             with pytest.raises(CommandError) as err:
@@ -243,7 +243,7 @@ def test_a_long_step_runs_in_slices_between_frames(tmp_path: Path) -> None:
             last = now
             seen.append(f["t_s"])
         assert max(gaps) < 0.25, max(gaps)
-        assert seen[-1] > seen[0] and all(f["state"] == "frozen" for f in [await obs.next_frame()])
+        assert seen[-1] > seen[0] and (await obs.next_frame())["state"] == "frozen"
         s = await c.command("status")
         assert s["pending_steps"] == 0 and s["t_s"] == pytest.approx(t0 + n * source.dt, abs=1e-6)
         await c.close()
