@@ -1,7 +1,8 @@
 """Where the daemon's socket and runtime files live.
 
 Default socket: ``$XDG_RUNTIME_DIR/ftelab/daemon.sock`` (fallback ``/tmp/ftelab-<uid>/``), in a
-directory of mode 0700 owned by the user; ``--socket`` or ``FTELAB_SOCKET`` overrides it.
+directory of mode 0700 owned by the user (created so; an existing directory is checked, never
+changed: ours, and not group or other writable); ``--socket`` or ``FTELAB_SOCKET`` overrides it.
 """
 
 from __future__ import annotations
@@ -22,13 +23,23 @@ def runtime_dir() -> Path:
 
 
 def ensure_private_dir(path: Path) -> Path:
-    """Create ``path`` with mode 0700 (or check an existing one is ours and private)."""
-    path.mkdir(mode=0o700, parents=True, exist_ok=True)
-    st = path.stat()
+    """Create ``path`` with mode 0700 if it does not exist; an existing one is checked, never
+    changed: it must be a directory of ours that nobody else may write to."""
+    try:
+        path.mkdir(mode=0o700, parents=True)
+    except FileExistsError:
+        pass
+    try:
+        st = path.stat()
+    except OSError as exc:
+        raise PathError(f"{path}: cannot use it: {exc.strerror or exc}") from None
+    if not stat.S_ISDIR(st.st_mode):
+        raise PathError(f"{path} is not a directory; refusing to use it")
     if st.st_uid != os.getuid():
         raise PathError(f"{path} belongs to uid {st.st_uid}, not to you (uid {os.getuid()}); refusing to use it")
-    if stat.S_IMODE(st.st_mode) & 0o077:
-        os.chmod(path, 0o700)
+    mode = stat.S_IMODE(st.st_mode)
+    if mode & 0o022:
+        raise PathError(f"{path} has mode {mode:04o}: others may write to it (group or other writable); refusing to use it")
     return path
 
 

@@ -22,12 +22,18 @@ from ftelab import __version__
 class CsvRecorder:
     """Writes rows of signals to a CSV file, flushing after every block."""
 
-    def __init__(self, path: Path, names: Sequence[str]) -> None:
+    def __init__(self, path: Path, names: Sequence[str], *, exclusive: bool = False) -> None:
+        """``exclusive``: create the file, never open an existing one or follow a symlink
+        (``FileExistsError``, or ``OSError`` for a symlink, if something is there)."""
         self.path = Path(path)
         self.names = list(names)
         self.rows = 0
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._f: IO[str] = open(self.path, "w", newline="")
+        if exclusive:
+            fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+            self._f: IO[str] = os.fdopen(fd, "w", newline="")
+        else:
+            self._f = open(self.path, "w", newline="")
         self._f.write(",".join(self.names) + "\n")
 
     def write(self, block: np.ndarray) -> None:

@@ -23,7 +23,7 @@ from ftelab.daemon.clock import STOPPED, Clock
 from ftelab.daemon.context import Desk
 from ftelab.daemon.controls import INPUTS, Pilot
 from ftelab.daemon.events import Alarm, AlarmBoard, Event, EventLog
-from ftelab.daemon.listen import is_ours, peer_uid, prepare_socket
+from ftelab.daemon.listen import is_ours, peer_uid, prepare_socket, write_token
 from ftelab.daemon.pacing import Pacer
 from ftelab.daemon.recorder import Recordings
 from ftelab.daemon.session import Session
@@ -89,27 +89,45 @@ class Daemon:
         self.started_wall = time.time()
         self.peers: list[Peer] = []
         """Things started with the daemon and closed with it (the X-Plane visual stream)."""
+        self.token_path = self.socket_path.parent / "tcp-token"
+        self._created: list[Path] = []
+        """The files this daemon created (its socket, the token file): removed when it stops."""
 
     # ================================================================ lifecycle
     def prepare_socket(self) -> None:
         """Refuse if a live daemon owns the socket; remove a stale one."""
         prepare_socket(self.socket_path)
 
+    async def listen(self) -> None:
+        """Bind the Unix socket (and the TCP port, with its token file); on any failure close what
+        was bound, remove what was created and raise."""
+        try:
+            self.prepare_socket()
+            old_umask = os.umask(0o177)
+            try:
+                self._servers.append(await asyncio.start_unix_server(self._accept_unix, path=str(self.socket_path)))
+            finally:
+                os.umask(old_umask)
+            self._created.append(self.socket_path)
+            os.chmod(self.socket_path, 0o600)
+            if self.tcp_port is not None:
+                self._servers.append(await asyncio.start_server(self._accept_tcp, host="127.0.0.1", port=self.tcp_port))
+                write_token(self.token_path, self.tcp_token or "")
+                self._created.append(self.token_path)
+        except BaseException:
+            for srv in self._servers:
+                srv.close()
+            self._servers.clear()
+            for path in self._created:
+                path.unlink(missing_ok=True)
+            self._created.clear()
+            raise
+
     async def serve(self) -> int:
         """Run until SIGTERM/SIGINT or a shutdown command; returns the exit status."""
         self._loop = asyncio.get_running_loop()
-        self.prepare_socket()
-        old_umask = os.umask(0o177)
-        try:
-            self._servers.append(await asyncio.start_unix_server(self._accept_unix, path=str(self.socket_path)))
-        finally:
-            os.umask(old_umask)
-        os.chmod(self.socket_path, 0o600)
-        if self.tcp_port is not None:
-            self._servers.append(await asyncio.start_server(self._accept_tcp, host="127.0.0.1", port=self.tcp_port))
-            token_file = self.socket_path.parent / "tcp-token"
-            token_file.write_text(f"{self.tcp_token}\n")
-            os.chmod(token_file, 0o600)
+        if not self._servers:
+            await self.listen()
         for sig in (signal.SIGTERM, signal.SIGINT):
             self._loop.add_signal_handler(sig, self.request_stop, f"signal {signal.Signals(sig).name}")
         self.events.emit("lifecycle", f"daemon started ({self.source.kind} source, {self.describe_source()})")
@@ -147,9 +165,8 @@ class Daemon:
                 await asyncio.wait_for(srv.wait_closed(), 1.0)
             except asyncio.TimeoutError:
                 pass
-        self.socket_path.unlink(missing_ok=True)
-        if self.tcp_port is not None:
-            (self.socket_path.parent / "tcp-token").unlink(missing_ok=True)
+        for path in self._created:
+            path.unlink(missing_ok=True)
         log.info("daemon stopped: %s", reason)
 
     def describe_source(self) -> str:

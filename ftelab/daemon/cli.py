@@ -31,9 +31,9 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     p.add_argument("--time-scale", default="1", metavar="X", help="simulated seconds per wall second, or 'max' (default 1)")
     p.add_argument("--frozen", action="store_true", help="start frozen")
     p.add_argument("--record", action="store_true", help="start recording at once")
-    p.add_argument("--record-dir", metavar="DIR", default="recordings", help="where recordings go by default (default ./recordings)")
+    p.add_argument("--record-dir", metavar="DIR", default="recordings", help="where every recording goes (default ./recordings)")
     p.add_argument("--replay", metavar="FILE.csv", help="serve a recording instead of flying (pause, seek, time scale work)")
-    p.add_argument("--tcp-port", type=int, metavar="PORT", help="also listen on 127.0.0.1:PORT (needs the token; off by default)")
+    p.add_argument("--tcp-port", type=port_number, metavar="PORT", help="also listen on 127.0.0.1:PORT (needs the token; off by default)")
     p.add_argument("--tcp-token", metavar="TOKEN", help="the TCP token (default: random, written to tcp-token beside the socket)")
     p.add_argument("--joystick-map", metavar="FILE.toml", help="joystick axis/button mapping (see docs/joystick.md)")
     p.add_argument("--no-joystick", action="store_true", help="do not look for joysticks")
@@ -43,10 +43,21 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     )
     x.add_argument("--visual", choices=("xplane",), help="stream our aircraft to X-Plane, which only draws (its physics off)")
     x.add_argument("--host", metavar="HOST", help="X-Plane's address (default: found by its beacon)")
-    x.add_argument("--port", type=int, metavar="PORT", help="X-Plane's UDP port (default 49000 with --host)")
+    x.add_argument("--port", type=port_number, metavar="PORT", help="X-Plane's UDP port (default 49000 with --host)")
     x.add_argument("--xplane-version", default="auto", choices=("auto", "10", "11", "12"), help="X-Plane version (default: detected)")
     x.add_argument("--xplane-timeout", type=float, default=10.0, metavar="S", help="how long to look for X-Plane at start (default 10 s)")
     p.set_defaults(handler=cmd_daemon)
+
+
+def port_number(text: str) -> int:
+    """A TCP/UDP port argument: an integer in 1..65535."""
+    try:
+        port = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a port must be an integer in 1..65535, got {text!r}") from None
+    if not 1 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port must be within 1..65535, got {port}")
+    return port
 
 
 def cmd_daemon(args: argparse.Namespace) -> int:
@@ -117,7 +128,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
 
     async def main() -> int:
         try:
-            daemon.prepare_socket()
+            daemon.prepare_socket()  # refuse early (another daemon, a bad directory) before looking for X-Plane
         except (StartupError, PathError, OSError) as exc:
             print(f"ftelab: error: {exc}", file=sys.stderr)
             return 1
@@ -137,6 +148,14 @@ def cmd_daemon(args: argparse.Namespace) -> int:
                 daemon.peers.append(visual)
         except (XPlaneError, OSError) as exc:
             print(f"ftelab: error: X-Plane: {exc}", file=sys.stderr)
+            for peer in (xplane, visual):
+                if peer is not None:
+                    await peer.link.close()
+            return 1
+        try:
+            await daemon.listen()  # everything bound (and cleaned up on failure) before the banner
+        except (StartupError, PathError, OSError) as exc:
+            print(f"ftelab: error: {exc}", file=sys.stderr)
             for peer in (xplane, visual):
                 if peer is not None:
                     await peer.link.close()

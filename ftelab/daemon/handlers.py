@@ -9,7 +9,6 @@ narrow view of :mod:`ftelab.daemon.context` its first parameter names.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 from ftelab import wire
 from ftelab.daemon import commands as c
@@ -230,8 +229,7 @@ def manoeuvre(src: Manoeuvres, a: Args) -> WireMap:
 # ---------------------------------------------------------------- recording and replay
 @on_desk(c.RECORD_START)
 def record_start(d: WithRecording, a: Args) -> WireMap:
-    path = a.get_string("path")
-    return d.recording.start(Path(path).expanduser() if path is not None else None, a.get_number("rate_hz"))
+    return d.recording.start(a.get_string("path"), a.get_number("rate_hz"))
 
 
 @on_desk(c.RECORD_STOP)

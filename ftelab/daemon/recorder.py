@@ -4,10 +4,16 @@ Rows are buffered and written four times a second; the file is flushed to the op
 every write, so a ``kill -9`` of the daemon loses at most the last quarter-second.  The sidecar
 (profile, scenario, loading, events with their times, versions) is written when recording starts
 and rewritten atomically (write, then rename) whenever an event arrives and at the end.
+
+A recording goes into the recordings directory only (``--record-dir``), under a plain file name
+the daemon checks (:func:`recording_name`), and is created exclusively: never over an existing
+file or its sidecar, never through a symlink.  A refused start changes nothing.
 """
 
 from __future__ import annotations
 
+import errno
+import os
 import time
 from pathlib import Path
 
@@ -24,9 +30,10 @@ WRITE_PERIOD_S = 0.25
 
 class DaemonRecorder:
     def __init__(self, path: Path, names: tuple[str, ...], *, every: int, meta: WireMap) -> None:
+        """Creates ``path`` exclusively (never over an existing file, never through a symlink)."""
         self.path = Path(path)
         self.every = max(1, every)
-        self._csv = CsvRecorder(self.path, names)
+        self._csv = CsvRecorder(self.path, names, exclusive=True)
         self._buffer: list[np.ndarray] = []
         self._count = 0
         self._last_write = time.monotonic()
@@ -36,7 +43,12 @@ class DaemonRecorder:
         self.meta["status"] = "recording"
         self.started_wall = time.time()
         self.meta["started_utc_s"] = self.started_wall
-        self._sidecar()
+        try:
+            self._sidecar()
+        except BaseException:
+            self._csv.close()
+            self.path.unlink(missing_ok=True)  # a refused start leaves nothing behind
+            raise
 
     @property
     def rows(self) -> int:
@@ -80,6 +92,24 @@ class DaemonRecorder:
         write_sidecar(self.path, self.meta)
 
 
+def recording_name(name: str) -> str:
+    """A recording's file name as given to ``record_start``, checked: a plain name in the
+    recordings directory (no directories, no ``..``, no leading dot, no control characters),
+    ending ``.csv`` (added if missing, so the ``.json`` sidecar is never the CSV itself)."""
+    bad = (
+        "it is empty" if not name
+        else "it names a directory: give a file name only (recordings go into the recordings directory)"
+        if "/" in name or "\\" in name or os.sep in name
+        else "it contains '..'" if ".." in name
+        else "it starts with '.' or '~'" if name[0] in ".~"
+        else "it contains control characters" if any(ord(ch) < 32 or ord(ch) == 127 for ch in name)
+        else None
+    )  # fmt: skip
+    if bad is not None:
+        raise CommandError(wire.BAD_ARGS, f"record_start: path {name!r} is refused: {bad}")
+    return name if name.endswith(".csv") else name + ".csv"
+
+
 class Recordings:
     """Starting and stopping the daemon's recording (at most one at a time)."""
 
@@ -94,16 +124,21 @@ class Recordings:
         rec = self.active
         return {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0}
 
-    def start(self, path: Path | None, rate_hz: float | None) -> WireMap:
+    def start(self, name: str | None, rate_hz: float | None) -> WireMap:
+        """Record to ``name`` in the recordings directory (default ``<profile>-<time>.csv``)."""
         src = self._source
         if self.active is not None:
             raise CommandError(wire.UNAVAILABLE, f"already recording to {self.active.path}")
         every = 1 if not rate_hz else max(1, round(1.0 / (rate_hz * src.dt)))
         description = src.describe()
-        if path is None:
+        if name is None:
             profile = description.get("profile")
-            name = profile.get("name") if isinstance(profile, dict) else None
-            path = self.record_dir / f"{name or src.kind}-{time.strftime('%Y%m%d-%H%M%S')}.csv"
+            profile_name = profile.get("name") if isinstance(profile, dict) else None
+            name = f"{profile_name or src.kind}-{time.strftime('%Y%m%d-%H%M%S')}.csv"
+        path = self.record_dir / recording_name(name)
+        sidecar = path.with_suffix(".json")
+        if os.path.lexists(sidecar):
+            raise CommandError(wire.BAD_ARGS, f"record_start: {sidecar} (the sidecar of {path.name}) already exists; choose another name")
         meta: WireMap = {
             "command": "ftelab daemon",
             "catalogue": description,
@@ -113,8 +148,11 @@ class Recordings:
         }
         try:
             self.active = DaemonRecorder(path, src.signal_names, every=every, meta=meta)
+        except FileExistsError:
+            raise CommandError(wire.BAD_ARGS, f"record_start: {path} already exists; choose another name") from None
         except OSError as exc:
-            raise CommandError(wire.BAD_ARGS, f"cannot record to {path}: {exc}") from None
+            reason = "it is a symlink" if exc.errno == errno.ELOOP else (exc.strerror or str(exc))
+            raise CommandError(wire.BAD_ARGS, f"record_start: cannot record to {path}: {reason}") from None
         self.active.add(src.current()[None, :])
         self._events.emit("recording", f"recording started: {path}", path=str(path))
         return {"path": str(path), "rate_hz": 1.0 / (every * src.dt)}
