@@ -148,10 +148,12 @@ class Recordings:
         }
         try:
             self.active = DaemonRecorder(path, src.signal_names, every=every, meta=meta)
-        except FileExistsError:
-            raise CommandError(wire.BAD_ARGS, f"record_start: {path} already exists; choose another name") from None
         except OSError as exc:
-            reason = "it is a symlink" if exc.errno == errno.ELOOP else (exc.strerror or str(exc))
+            reason = (
+                "it is a symlink" if exc.errno == errno.ELOOP or path.is_symlink()
+                else "it already exists; choose another name" if isinstance(exc, FileExistsError)
+                else exc.strerror or str(exc)
+            )  # fmt: skip
             raise CommandError(wire.BAD_ARGS, f"record_start: cannot record to {path}: {reason}") from None
         self.active.add(src.current()[None, :])
         self._events.emit("recording", f"recording started: {path}", path=str(path))

@@ -17,6 +17,7 @@ class DaemonProcess:
     def __init__(self, tmp: Path, *args: str, name: str = "d") -> None:
         self.socket = tmp / f"{name}.sock"
         self.log = tmp / f"{name}.log"
+        self.record_dir = tmp / "recordings"
         env = dict(
             os.environ,
             FTELAB_SOCKET=str(self.socket),
@@ -25,7 +26,7 @@ class DaemonProcess:
             XDG_CONFIG_HOME=str(tmp / "config"),
         )
         self._log = open(self.log, "w")
-        self.proc = subprocess.Popen([sys.executable, "-m", "ftelab", "daemon", *args, "--record-dir", str(tmp / "recordings")],
+        self.proc = subprocess.Popen([sys.executable, "-m", "ftelab", "daemon", *args, "--record-dir", str(self.record_dir)],
                                      stdout=self._log, stderr=subprocess.STDOUT, env=env, cwd=ROOT)  # fmt: skip
 
     def wait_ready(self, timeout: float = 240.0) -> "DaemonProcess":

@@ -200,12 +200,12 @@ def test_trim_surfaces(inst: Client) -> None:
     inst.command("reset")
 
 
-def test_recording_contents(daemon: DaemonProcess, inst: Client, tmp_path: Path) -> None:
+def test_recording_contents(daemon: DaemonProcess, inst: Client) -> None:
     """Oracle: the recording contract: every physics frame (120 Hz) with the signal names as
     header, times one dt apart; a JSON sidecar with the profile, the events with their times and
     the versions."""
-    path = tmp_path / "rec.csv"
-    inst.command("record_start", path=str(path))
+    path = daemon.record_dir / "rec.csv"
+    inst.command("record_start", path=path.name)
     inst.command("trim_surfaces", elevator_rad=0.03)
     time.sleep(1.0)
     res = inst.command("record_stop")

@@ -186,9 +186,9 @@ def test_sigterm_flushes_tells_clients_and_cleans_up(tmp_path: Path) -> None:
     """Oracle: the lifecycle contract: on SIGTERM the recording is completed (sidecar status
     'complete'), connected clients get a goodbye, the socket is removed and the exit status is 0."""
     d = DaemonProcess(tmp_path, "c310").wait_ready()
-    rec = tmp_path / "term.csv"
+    rec = d.record_dir / "term.csv"
     c = d.client("instructor")
-    c.command("record_start", path=str(rec))
+    c.command("record_start", path=rec.name)
     time.sleep(0.5)
     assert d.stop(signal.SIGTERM) == 0
     with pytest.raises(ClientError):
@@ -204,9 +204,9 @@ def test_kill_9_loses_at_most_a_second(tmp_path: Path) -> None:
     """Oracle: the recording contract: after kill -9 the CSV holds everything up to at most one
     second before the kill (rows are flushed four times a second)."""
     d = DaemonProcess(tmp_path, "c310").wait_ready()
-    rec = tmp_path / "kill.csv"
+    rec = d.record_dir / "kill.csv"
     with d.client("instructor") as c:
-        c.command("record_start", path=str(rec))
+        c.command("record_start", path=rec.name)
         t_start = c.command("status")["t_s"]
         time.sleep(2.0)
         t_kill = c.command("status")["t_s"]
@@ -244,9 +244,9 @@ def test_replay_serves_a_recording(tmp_path: Path) -> None:
     """Oracle: the replay contract: the same protocol serves the recorded values (as recorded),
     with freeze, seek and time scale; commands that would change the aircraft are unavailable."""
     src = DaemonProcess(tmp_path, "navion", name="src").wait_ready()
-    rec = tmp_path / "flight.csv"
+    rec = src.record_dir / "flight.csv"
     with src.client("instructor") as c:
-        c.command("record_start", path=str(rec))
+        c.command("record_start", path=rec.name)
         time.sleep(1.5)
         c.command("record_stop")
     src.stop()

@@ -109,9 +109,9 @@ def _sweep(d: DaemonProcess, tmp: Path, *, shutdown: bool = True) -> tuple[set[s
 def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     tmp = tmp_path_factory.mktemp("rec")
     src = DaemonProcess(tmp, "navion", name="src").wait_ready()
-    rec = tmp / "flight.csv"
+    rec = src.record_dir / "flight.csv"
     with src.client("instructor") as c:
-        c.command("record_start", path=str(rec))
+        c.command("record_start", path=rec.name)
         time.sleep(1.0)
         c.command("record_stop")
     src.stop()
@@ -185,7 +185,7 @@ def test_a_replay_whose_sidecar_is_not_ours(tmp_path: Path, recording: Path, sid
             status = c.command("status")
             assert status["source"] == "replay" and str(csv) in status["description"]
             assert c.welcome["catalogue"]["profile"] == {}
-            c.command("record_start", path=str(tmp_path / "again.csv"))
+            c.command("record_start", path="again.csv")
             c.command("record_stop")
     finally:
         d.stop()
