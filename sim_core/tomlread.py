@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import builtins
 import datetime
+import difflib
 import enum
 import math
 import tomllib
@@ -142,10 +143,21 @@ class Reader:
     def keys(self) -> list[builtins.str]:
         return list(self._data)
 
+    def missing(self, message: builtins.str, spellings: Sequence[builtins.str], key: builtins.str = "") -> NoReturn:
+        """Fail for a required key not given (any of ``spellings``), naming a key of this table
+        not read so far that looks like a misspelling of it (``wing_area_m3`` for ``wing_area_m2``)."""
+        unread = [k for k in self._data if k not in self._used]
+        hints = []
+        for k in unread:
+            near = difflib.get_close_matches(k, spellings, n=1, cutoff=0.75)
+            if near:
+                hints.append(f"unknown key {k!r} given: did you mean {near[0]!r}?")
+        self.fail("; ".join([message, *hints]), key)
+
     def raw(self, key: builtins.str, default: object = MISSING) -> object:
         if key not in self._data:
             if default is MISSING:
-                self.fail("missing (required)", key)
+                self.missing("missing (required)", [key], key)
             return default
         self._used.add(key)
         return self._data[key]
@@ -279,7 +291,8 @@ class Reader:
             self.fail(f"give {base} once, not as {' and '.join(k for k, _ in found)}")
         if not found:
             if required:
-                self.fail(f"missing (required; one of {', '.join(spelling(base, u) for u in units)})")
+                names = [spelling(base, u) for u in units]
+                self.missing(f"missing (required; one of {', '.join(names)})", names)
             return None
         return found[0]
 

@@ -70,6 +70,24 @@ def test_strict_loader_names_file_and_key(tmp_path: Path, old: str, new: str, me
     assert str(path) in str(err.value)
 
 
+@pytest.mark.parametrize(
+    ("old", "new", "given", "meant"),
+    [
+        ("wing_area_ft2 = 184.0", "wing_area_m3 = 17.1", "wing_area_m3", "wing_area_m2"),
+        ("wing_area_ft2 = 184.0", "wing_aera_ft2 = 184.0", "wing_aera_ft2", "wing_area_ft2"),
+        ("span_ft = 33.4", "spna_ft = 33.4", "spna_ft", "span_ft"),
+    ],
+)
+def test_a_misspelt_required_key_is_named(tmp_path: Path, old: str, new: str, given: str, meant: str) -> None:
+    """Oracle: a required key given misspelt is reported as missing and the unknown key is named,
+    with the close match suggested (not only 'missing' for a key the author did write)."""
+    path = _navion_with(tmp_path, old, new)
+    with pytest.raises(ProfileError) as err:
+        load_profile(path)
+    msg = str(err.value)
+    assert "geometry: missing (required" in msg and f"unknown key '{given}'" in msg and f"did you mean '{meant}'?" in msg
+
+
 def test_table_shape_is_checked(tmp_path: Path) -> None:
     """Oracle: the table contract: one nesting level per input, first input outermost."""
     text = Path(resolve_profile("f16")).read_text()
