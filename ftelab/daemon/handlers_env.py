@@ -19,7 +19,15 @@ from ftelab.daemon.schema import Args, CommandError
 from ftelab.paths import user_weather_presets
 from sim_core.environment.gust import CosineGust, GustAxis, GustShape
 from sim_core.environment.microburst import Microburst
-from sim_core.environment.weather import WeatherSpec, load_presets, presets, save_preset, weather_from_mapping, weather_to_mapping
+from sim_core.environment.weather import (
+    WeatherSpec,
+    is_preset_name,
+    load_presets,
+    presets,
+    save_preset,
+    weather_from_mapping,
+    weather_to_mapping,
+)
 from sim_core.errors import SimError
 
 
@@ -93,8 +101,8 @@ def weather_preset(src: Weather, a: Args) -> WireMap:
 @on_source(c.WEATHER_SAVE)
 def weather_save(src: Weather, a: Args) -> WireMap:
     name = a.string("name")
-    if not all(ch.isalnum() or ch in "_-" for ch in name):
-        raise CommandError(wire.BAD_ARGS, f"weather_save: preset names use letters, digits, _ and - only, got {name!r}")
+    if not is_preset_name(name):
+        raise CommandError(wire.BAD_ARGS, f"weather_save: preset names use ASCII letters, digits, _ and - only, got {name!r}")
     if name in presets():
         raise CommandError(wire.BAD_ARGS, f"weather_save: {name!r} is a bundled preset; choose another name")
     path = user_weather_presets()

@@ -65,6 +65,12 @@ PRESETS_RESOURCE = "environment/data/weather_presets.toml"
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 
 
+def is_preset_name(name: str) -> bool:
+    """Whether ``name`` can name a preset (ASCII letters, digits, '_' or '-'): the one check for
+    the presets file and for whoever saves into it."""
+    return bool(_NAME.match(name))
+
+
 @dataclass(frozen=True)
 class CloudLayer:
     """One cloud layer, MSL base and tops (m) and its cover."""
@@ -327,7 +333,7 @@ def _presets_from(data: TomlTable, source: str) -> dict[str, WeatherSpec]:
     out: dict[str, WeatherSpec] = {}
     for name, r in top.subtables():
         if not _NAME.match(name):
-            top.fail(f"preset name {name!r} must be letters, digits, '_' or '-'")
+            top.fail(f"preset name {name!r} must be ASCII letters, digits, '_' or '-'")
         out[name] = _read(r)
     top.done()
     return out
@@ -344,7 +350,7 @@ def save_preset(path: str | Path, name: str, spec: WeatherSpec) -> None:
     keys, comments are not kept; the write is atomic."""
     path = Path(path)
     if not isinstance(name, str) or not _NAME.match(name):
-        raise WeatherError(f"preset name {name!r} must be letters, digits, '_' or '-'")
+        raise WeatherError(f"preset name {name!r} must be ASCII letters, digits, '_' or '-'")
     data: TomlTable = load_toml(path, WeatherError) if path.exists() else {}
     _presets_from(data, str(path))
     data[name] = weather_to_mapping(spec)

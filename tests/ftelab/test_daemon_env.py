@@ -157,6 +157,18 @@ def test_gust_storm_and_presets(inst: Client, daemon: DaemonProcess) -> None:
         inst.command("weather_preset", name="nope")
 
 
+@pytest.mark.parametrize("name", ["é", "café", "a b", "x/y"])
+def test_weather_save_refuses_a_name_the_presets_file_cannot_hold(inst: Client, name: str) -> None:
+    """Oracle: the name check and the presets file agree: a name that is not ASCII letters,
+    digits, _ or - is refused at the check as bad_args saying so (not a sim_error from the
+    writer), and nothing is saved."""
+    before = inst.command("weather_get")["presets"]
+    with pytest.raises(CommandError) as err:
+        inst.command("weather_save", name=name)
+    assert err.value.code == "bad_args" and "ASCII letters, digits, _ and -" in err.value.message and repr(name) in err.value.message
+    assert inst.command("weather_get")["presets"] == before
+
+
 def test_observer_cannot_fail_or_change_the_weather(daemon: DaemonProcess) -> None:
     """Oracle: docs/protocol.md roles: failures and weather need the instructor role."""
     with daemon.client("observer") as c:
