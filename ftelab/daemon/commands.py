@@ -155,7 +155,11 @@ MANOEUVRE = REGISTRY.command(
 RECORD_START = REGISTRY.command(
     "record_start",
     "record every physics frame (or at rate_hz) to CSV with a JSON sidecar",
-    Arg("path", "string", "CSV file (default: recordings/<profile>-<time>.csv)"),
+    Arg(
+        "path",
+        "string",
+        "a file name in the recordings directory (--record-dir): no '/' or '..', .csv added, never over a file (default <profile>-<time>)",
+    ),
     Arg("rate_hz", "number", "rows per second (default: every physics step)", lo=0.01, hi=10000.0, unit="Hz"),
     needs=cap.ANY_SOURCE,
     ctl=("record", "start"),
