@@ -115,6 +115,20 @@ def test_port_in_use_fails_before_the_banner_and_cleans_up(tmp_path: Path) -> No
     assert not (tmp_path / "d.sock").exists() and not (tmp_path / "tcp-token").exists()
 
 
+def test_a_symlinked_token_file_is_refused_and_the_socket_removed(tmp_path: Path) -> None:
+    """Oracle: the token file never follows a symlink: the daemon refuses to start, saying so,
+    the link's target is untouched and the socket it had bound is removed."""
+    target = tmp_path / "elsewhere"
+    target.write_text("mine\n")
+    (tmp_path / "tcp-token").symlink_to(target)
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    run = _start(tmp_path, "--tcp-port", str(port))
+    assert run.returncode == 1 and "ftelab: error: " in run.stderr and "symlink" in run.stderr and "Ctrl-C" not in run.stderr
+    assert target.read_text() == "mine\n" and (tmp_path / "tcp-token").is_symlink() and not (tmp_path / "d.sock").exists()
+
+
 def test_unsafe_socket_paths_are_refused_and_kept(tmp_path: Path) -> None:
     """Oracle: a regular file at the socket path is refused (not deleted); a group-writable
     directory is refused and not chmodded; a 0755 directory is used and keeps its mode."""

@@ -172,6 +172,7 @@ def test_tcp_needs_the_token(tmp_path: Path) -> None:
         with Client.connect(tcp=("127.0.0.1", port), token="sesame") as c:
             assert c.command("status")["source"] == "engine"
         assert (d.socket.parent / "tcp-token").read_text().strip() == "sesame"
+        assert oct(os.lstat(d.socket.parent / "tcp-token").st_mode & 0o777) == "0o600"
     finally:
         assert d.stop() == 0
 
