@@ -30,7 +30,7 @@ class CsvRecorder:
         self.rows = 0
         self.path.parent.mkdir(parents=True, exist_ok=True)
         if exclusive:
-            fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+            fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o666)
             self._f: IO[str] = os.fdopen(fd, "w", newline="")
         else:
             self._f = open(self.path, "w", newline="")
@@ -74,7 +74,10 @@ def write_sidecar(csv_path: Path, content: dict[str, Any]) -> Path:
     doc = {"created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "versions": versions()}
     doc.update(content)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(doc, indent=2, default=_jsonable) + "\n")
+    tmp.unlink(missing_ok=True)  # one left by a crash (or a symlink: removed, never followed)
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o666)
+    with os.fdopen(fd, "w") as f:
+        f.write(json.dumps(doc, indent=2, default=_jsonable) + "\n")
     os.replace(tmp, path)
     return path
 

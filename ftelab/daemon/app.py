@@ -115,13 +115,17 @@ class Daemon:
                 write_token(self.token_path, self.tcp_token or "")
                 self._created.append(self.token_path)
         except BaseException:
-            for srv in self._servers:
-                srv.close()
-            self._servers.clear()
-            for path in self._created:
-                path.unlink(missing_ok=True)
-            self._created.clear()
+            self.unlisten()
             raise
+
+    def unlisten(self) -> None:
+        """Undo :meth:`listen` (a start-up that fails after it): close the servers, remove the files."""
+        for srv in self._servers:
+            srv.close()
+        self._servers.clear()
+        for path in self._created:
+            path.unlink(missing_ok=True)
+        self._created.clear()
 
     async def serve(self) -> int:
         """Run until SIGTERM/SIGINT or a shutdown command; returns the exit status."""

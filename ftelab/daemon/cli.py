@@ -66,6 +66,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
     from ftelab.daemon import handlers  # noqa: F401 - registers the commands
     from ftelab.daemon.app import Daemon
     from ftelab.daemon.listen import StartupError
+    from ftelab.daemon.schema import CommandError
     from ftelab.daemon.sources import EngineSource, ReplaySource
     from ftelab.paths import PathError, socket_path
     from ftelab.warmup import ensure_compiled
@@ -161,7 +162,15 @@ def cmd_daemon(args: argparse.Namespace) -> int:
                     await peer.link.close()
             return 1
         if args.record:
-            daemon.recording.start(None, None)
+            try:
+                daemon.recording.start(None, None)
+            except CommandError as exc:
+                print(f"ftelab: error: --record: {exc.message}", file=sys.stderr)
+                daemon.unlisten()
+                for peer in (xplane, visual):
+                    if peer is not None:
+                        await peer.link.close()
+                return 1
         log.info(
             "serving %s on %s (%s, frames %g Hz%s)",
             daemon.describe_source(),

@@ -129,6 +129,15 @@ def test_a_symlinked_token_file_is_refused_and_the_socket_removed(tmp_path: Path
     assert target.read_text() == "mine\n" and (tmp_path / "tcp-token").is_symlink() and not (tmp_path / "d.sock").exists()
 
 
+def test_record_at_start_failing_leaves_nothing(tmp_path: Path) -> None:
+    """Oracle: a start-up failure after the socket is bound (--record into an unusable directory)
+    is one 'ftelab: error:' line, exit status 1, and the socket is removed."""
+    (tmp_path / "not-a-dir").write_text("x\n")
+    run = _start(tmp_path, "--record", "--record-dir", str(tmp_path / "not-a-dir"))
+    assert run.returncode == 1 and "ftelab: error: --record:" in run.stderr and "Traceback" not in run.stderr, run.stderr
+    assert "Ctrl-C" not in run.stderr and not (tmp_path / "d.sock").exists()
+
+
 def test_unsafe_socket_paths_are_refused_and_kept(tmp_path: Path) -> None:
     """Oracle: a regular file at the socket path is refused (not deleted); a group-writable
     directory is refused and not chmodded; a 0755 directory is used and keeps its mode."""

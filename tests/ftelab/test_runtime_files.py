@@ -14,6 +14,7 @@ from ftelab.daemon.listen import StartupError, prepare_socket, write_token
 from ftelab.daemon.recorder import recording_name
 from ftelab.daemon.schema import CommandError
 from ftelab.paths import PathError, ensure_private_dir
+from ftelab.recording import write_sidecar
 
 
 def _mode(path: Path) -> int:
@@ -122,3 +123,14 @@ def test_recording_names_end_csv() -> None:
     assert recording_name("flight") == "flight.csv"
     assert recording_name("same.json") == "same.json.csv"
     assert Path(recording_name("same.json")).with_suffix(".json").name != recording_name("same.json")
+
+
+def test_the_sidecar_never_writes_through_a_symlink(tmp_path: Path) -> None:
+    """Oracle: the sidecar's temporary file is created, never followed: a symlink (or a file left
+    by a crash) there is replaced, its target untouched."""
+    target = tmp_path / "elsewhere"
+    target.write_text("mine\n")
+    (tmp_path / "r.json.tmp").symlink_to(target)
+    path = write_sidecar(tmp_path / "r.csv", {"status": "recording"})
+    assert path == tmp_path / "r.json" and '"status": "recording"' in path.read_text()
+    assert target.read_text() == "mine\n" and not (tmp_path / "r.json.tmp").exists()
