@@ -209,12 +209,17 @@ def test_every_command_refuses_what_its_schema_refuses_and_changes_nothing(daemo
             assert after == before, {k: (before[k], after[k]) for k in STATE_KEYS if before[k] != after[k]}
             assert one_frame(watcher)["signals"] == signals_before  # frozen: the very same values
             assert len({n for n, _ in seen}) == len(REGISTRY), sorted(set(REGISTRY) - {n for n, _ in seen})
-            # running again, the daemon paces: sim time keeps up with wall time
+            # running again, the daemon paces (sim time keeps up with wall time) and a new
+            # subscriber gets frames that move on
             c.command("run")
-            t0, w0 = one_frame(watcher)["t_s"], time.monotonic()
-            time.sleep(2.0)
-            t1, w1 = one_frame(watcher)["t_s"], time.monotonic()
-            assert (t1 - t0) / (w1 - w0) == pytest.approx(1.0, abs=0.15)
+            t0, w0 = c.command("status")["t_s"], time.monotonic()
+            with Client.connect(daemon.socket, client="fuzz-after") as fresh:
+                fresh.subscribe(frames_hz=10.0)
+                first = one_frame(fresh)["t_s"]
+                time.sleep(2.0)
+                t1, w1 = c.command("status")["t_s"], time.monotonic()
+                assert (t1 - t0) / (w1 - w0) == pytest.approx(1.0, abs=0.15)
+                assert max(f["t_s"] for f in fresh.frames(10)) > first
     finally:
         pool.close()
         watcher.close()
