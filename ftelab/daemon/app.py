@@ -232,8 +232,16 @@ class Daemon:
 
     def _physics_fault(self, exc: Exception) -> None:
         """A tick raised: freeze the simulation under the ``physics`` alarm (logged once, with
-        its traceback) until a reset, a trim or a snapshot recall."""
+        its traceback) until a reset, a trim or a snapshot recall.  A source on its own clock
+        (X-Plane) cannot be reset: it is polled on, and the alarm clears at the next good poll."""
         what = f"{type(exc).__name__}: {exc}"
+        if PHYSICS in self.alarms.alarms:
+            return
+        if not isinstance(self.source, Stepping):
+            log.error("polling the %s source failed; polling on", self.source.kind, exc_info=exc)
+            self.events.emit("sim", f"the {self.source.kind} source failed ({what})", error=what)
+            self.alarms.raise_alarm(PHYSICS, "critical", f"polling the {self.source.kind} source failed ({what})")
+            return
         if self.clock.halted() is None:
             log.error("the physics tick failed; the simulation is frozen until a reset or a snapshot recall", exc_info=exc)
             self.events.emit("sim", f"simulation frozen: the physics tick failed ({what})", error=what)
@@ -252,6 +260,8 @@ class Daemon:
         except Exception as exc:  # noqa: BLE001 - a fault of the physics freezes the simulation, never the loop
             self._physics_fault(exc)
             return
+        if PHYSICS in self.alarms.alarms and not isinstance(self.source, Stepping):
+            self.alarms.clear_alarm(PHYSICS)  # a live source answers again
         self.pacer.done(n)
         if rec is not None:
             rec.add(rows)

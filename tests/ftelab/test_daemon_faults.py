@@ -252,3 +252,64 @@ def test_a_long_step_runs_in_slices_between_frames(tmp_path: Path) -> None:
         assert await asyncio.wait_for(served, 10.0) == 0
 
     asyncio.run(scenario())
+
+
+class _FlakyLive:
+    """A source on its own clock (as X-Plane is) whose polls fail while ``failing`` is set."""
+
+    kind = "fake"
+    dt = 1.0 / 60.0
+    signal_names = ("t_s",)
+    reasons: dict[str, str] = {}
+
+    def __init__(self) -> None:
+        self.failing = False
+        self.t = 0.0
+
+    def poll(self) -> np.ndarray:
+        if self.failing:
+            raise ValueError("a packet the codec let through")
+        self.t += self.dt
+        return np.array([[self.t]])
+
+    def current(self) -> np.ndarray:
+        return np.array([self.t])
+
+    def time_s(self) -> float:
+        return self.t
+
+    def describe(self) -> dict[str, object]:
+        return {"source": self.kind, "dt_s": self.dt, "signals": [{"name": "t_s", "unit": "s", "meaning": ""}]}
+
+
+def test_a_live_source_that_fails_is_polled_on_under_the_alarm(tmp_path: Path) -> None:
+    """Oracle: the robustness contract for a source on its own clock (it cannot be reset): a poll
+    that raises raises the critical physics alarm (once, the error in the events) and the
+    daemon polls on; the first good poll clears the alarm and time moves again."""
+    source = _FlakyLive()
+    daemon = Daemon(source, socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")  # type: ignore[arg-type]
+
+    async def scenario() -> None:
+        served = asyncio.create_task(daemon.serve())
+        await _until("the socket", lambda: _true(daemon.socket_path.exists()))
+        c = await AsyncClient.connect(daemon.socket_path, role="observer")
+
+        async def alarmed() -> bool:
+            return any(a["id"] == "physics" for a in (await c.command("status"))["alarms"])
+
+        async def cleared() -> bool:
+            s = await c.command("status")
+            return not any(a["id"] == "physics" for a in s["alarms"]) and s["t_s"] > t0
+
+        source.failing = True
+        await _until("the physics alarm", alarmed)
+        t0 = source.t
+        events = (await c.command("events", count=50))["events"]
+        assert sum("a packet the codec let through" in e["message"] for e in events if e["kind"] == "sim") == 1
+        source.failing = False
+        await _until("the alarm to clear", cleared)
+        await c.close()
+        daemon.request_stop("test over")
+        assert await asyncio.wait_for(served, 10.0) == 0
+
+    asyncio.run(scenario())
