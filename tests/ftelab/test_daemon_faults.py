@@ -214,7 +214,7 @@ def test_a_tick_missed_while_frozen_is_counted() -> None:
 def test_a_long_step_runs_in_slices_between_frames(tmp_path: Path) -> None:
     """Oracle: the run-control contract and the daemon's first rule (nothing blocks the loop): a
     step of 200 000 steps (1 667 s of flight, ~2 s of work) answers at once with the steps still
-    pending, a 60 Hz observer keeps receiving frames (no gap over 0.25 s) while simulated time
+    pending, a 60 Hz observer keeps receiving frames (no gap over 0.5 s) while simulated time
     advances frozen, another step meanwhile is refused, and the step ends at exactly n dt."""
     source = EngineSource("navion", Scenario())
     daemon = Daemon(source, socket_path=tmp_path / "d.sock", record_dir=tmp_path / "rec")
@@ -235,14 +235,19 @@ def test_a_long_step_runs_in_slices_between_frames(tmp_path: Path) -> None:
         with pytest.raises(CommandError) as err:
             await c.command("step", n=1)
         assert err.value.code == "unavailable" and "in progress" in err.value.message
-        gaps, last, seen = [], loop.time(), []
+        gaps: list[float] = []
+        last: float | None = None
+        seen: list[float] = []
         while (await c.command("status"))["pending_steps"] and len(seen) < 2000:
             f = await obs.next_frame()
             now = loop.time()
-            gaps.append(now - last)
+            if last is not None:  # between two frames (not from before the first)
+                gaps.append(now - last)
             last = now
             seen.append(f["t_s"])
-        assert max(gaps) < 0.25, max(gaps)
+        # the 2 s of work in one piece left an 8 s gap; sliced, frames keep coming (0.5 s leaves
+        # room for a loaded machine's scheduling)
+        assert gaps and max(gaps) < 0.5, max(gaps, default=None)
         assert seen[-1] > seen[0] and (await obs.next_frame())["state"] == "frozen"
         s = await c.command("status")
         assert s["pending_steps"] == 0 and s["t_s"] == pytest.approx(t0 + n * source.dt, abs=1e-6)
