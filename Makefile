@@ -18,7 +18,7 @@ export UV_PYTHON_DOWNLOADS := never
 
 LOCK_ARGS := pyproject.toml --extra test --extra bench --group build --universal --python-version 3.11 --generate-hashes
 
-.PHONY: run test test-fast check kernel bench lock venv clean
+.PHONY: run test test-fast check kernel bench soak lock venv clean
 
 $(UV): requirements/uv.txt
 	$(PYTHON) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps --upgrade --target $(TOOLS) -r requirements/uv.txt
@@ -57,6 +57,9 @@ bench: kernel
 	$(BIN)/python benchmarks/bench_daemon.py --quick
 	$(BIN)/python benchmarks/bench_console.py
 	$(BIN)/python benchmarks/bench_xplane.py
+
+soak: kernel
+	$(BIN)/python benchmarks/bench_soak.py --minutes 10
 
 # Refresh the lock to the newest allowed releases, install them, and run every test on them.
 lock: | $(UV)
