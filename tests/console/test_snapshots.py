@@ -68,8 +68,12 @@ async def settle(pilot: Any) -> None:
     numbers and plots, and the app idle (no fixed waits)."""
     app = pilot.app
     await until(pilot, app.link.done.is_set, "the recorded stream")
-    await until(pilot, lambda: app.store.latest is not None and app.store.catalogue != {}, "the last frame and the catalogue")
+    last_t = app.link.stream["frames"][-1]["t_s"]  # posted as a message after the others went in
+    await until(
+        pilot, lambda: (app.store.latest or {}).get("t_s") == last_t and app.store.catalogue != {}, "the last frame and the catalogue"
+    )
     await until(pilot, lambda: answered(app), "the replies of the recorded daemon")
+    await pilot.pause()  # the layout settled (the charts are drawn at their final size)
     app._tick_numbers()
     app._tick_plots()
     await pilot.pause()

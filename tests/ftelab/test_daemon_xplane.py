@@ -135,9 +135,15 @@ def test_xplane_goes_away_and_comes_back(setup1) -> None:  # type: ignore[no-unt
             while "xplane_link" in {a["id"] for a in c.command("status")["alarms"]}:
                 assert time.monotonic() < t_end, "the link did not come back"
                 time.sleep(0.2)
-            f = _until(c, lambda f: (f.get("link") or {}).get("state") == "up" and f["signals"]["alt_msl_m"] > 1000.0, 8.0, "state again")
+            # the daemon's time goes on from where it was, though X-Plane's clock restarted (the
+            # first frame after the restart may still show the time it stopped at)
+            f = _until(
+                c,
+                lambda f: (f.get("link") or {}).get("state") == "up" and f["signals"]["alt_msl_m"] > 1000.0 and f["t_s"] > t_before,
+                8.0,
+                "state again, the time moving on",
+            )
             assert f["link"]["resubscribes"] >= 1
-            assert f["t_s"] > t_before  # the daemon's time goes on though X-Plane's clock restarted
             # the new X-Plane knew nothing of the failure: the daemon wrote it again
             _until(c, lambda f: f["signals"]["thrust_2_n"] == 0.0 and f["signals"]["thrust_1_n"] > 100.0, 8.0, "engine 2 failed again")
             ev = " ".join(e["message"] for e in c.command("events", count=100)["events"])
