@@ -10,8 +10,7 @@ import pytest
 from console.app import ConsoleApp
 from tests.console.test_console_live import connected, until
 from tests.console.test_env_failures_live import on_failures, text_of
-from tests.ftelab.daemon_helpers import DaemonProcess
-from tests.ftelab.test_daemon_xplane import FakeProcess
+from tests.ftelab.daemon_helpers import DaemonProcess, FakeXPlaneProcess
 from xplane.fake import free_port
 
 pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
@@ -21,7 +20,7 @@ pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess,
 def xp_daemon(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
     tmp: Path = tmp_path_factory.mktemp("console-xp")
     port = free_port()
-    fake = FakeProcess(tmp, 12, port)
+    fake = FakeXPlaneProcess(tmp, 12, port)
     d = DaemonProcess(tmp, "--source", "xplane", "--host", "127.0.0.1", "--port", str(port), "--no-joystick").wait_ready()
     yield d
     d.stop()

@@ -63,10 +63,10 @@ class DaemonProcess:
 class FakeXPlaneProcess:
     """``ftelab xplane-fake`` (the fake X-Plane peer of :mod:`xplane.fake`) in a subprocess."""
 
-    def __init__(self, tmp: Path, version: int, port: int) -> None:
+    def __init__(self, tmp: Path, version: int, port: int, *extra: str) -> None:
         self.port = port
         self._log = open(tmp / f"fake{version}-{port}.log", "a")
-        cmd = [sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port)]
+        cmd = [sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port), *extra]
         self.proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
         time.sleep(1.5)  # it builds and trims its aircraft before it answers
 

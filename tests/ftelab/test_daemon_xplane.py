@@ -6,39 +6,16 @@ from __future__ import annotations
 
 import asyncio
 import math
-import os
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
 from ftelab.client import Client, CommandError
-from tests.ftelab.daemon_helpers import DaemonProcess
-from tests.helpers import ROOT
+from tests.ftelab.daemon_helpers import DaemonProcess, FakeXPlaneProcess
 from xplane.fake import free_port
 
 pytestmark = pytest.mark.live  # a daemon or the ftelab command in a subprocess, in real time
-
-
-class FakeProcess:
-    """``ftelab xplane-fake`` in a subprocess."""
-
-    def __init__(self, tmp: Path, version: int, port: int, *extra: str) -> None:
-        self.port = port
-        self.log = open(tmp / f"fake{version}-{port}.log", "a")
-        cmd = [sys.executable, "-m", "ftelab", "xplane-fake", "--version", str(version), "--port", str(port), *extra]
-        self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
-        time.sleep(1.5)  # it builds and trims its aircraft before it answers
-
-    def stop(self) -> None:
-        self.proc.terminate()
-        try:
-            self.proc.wait(10)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-        self.log.close()
 
 
 def _frame(c: Client) -> dict:
@@ -64,7 +41,7 @@ def _until(c: Client, cond, timeout: float, what: str) -> dict:  # type: ignore[
 def setup1(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
     tmp = tmp_path_factory.mktemp("xp1")
     port = free_port()
-    fake = FakeProcess(tmp, 12, port)
+    fake = FakeXPlaneProcess(tmp, 12, port)
     d = DaemonProcess(tmp, "--source", "xplane", "--host", "127.0.0.1", "--port", str(port), "--no-joystick").wait_ready()
     yield d, fake, tmp
     d.stop()
@@ -129,7 +106,7 @@ def test_xplane_goes_away_and_comes_back(setup1) -> None:  # type: ignore[no-unt
         while "xplane_link" not in {a["id"] for a in c.command("status")["alarms"]}:
             assert time.monotonic() < t_end, "no stale alarm"
             time.sleep(0.2)
-        again = FakeProcess(tmp, 12, fake.port)
+        again = FakeXPlaneProcess(tmp, 12, fake.port)
         try:
             t_end = time.monotonic() + 15.0
             while "xplane_link" in {a["id"] for a in c.command("status")["alarms"]}:
@@ -151,7 +128,7 @@ def test_xplane_goes_away_and_comes_back(setup1) -> None:  # type: ignore[no-unt
             c.command("failure_clear_all")
         finally:
             setup1[1].proc = again.proc  # the fixture stops the new one
-            setup1[1].log = again.log
+            setup1[1]._log = again._log  # noqa: SLF001 - hand its log over too
 
 
 @pytest.mark.parametrize("version", [10, 11])
@@ -159,7 +136,7 @@ def test_older_versions_fly_too(tmp_path: Path, version: int) -> None:
     """Oracle: docs/xplane.md: the same daemon works with X-Plane 10 and 11 (their own header
     quirks and dataref sets in the fake), detecting the version by itself."""
     port = free_port()
-    fake = FakeProcess(tmp_path, version, port)
+    fake = FakeXPlaneProcess(tmp_path, version, port)
     d = DaemonProcess(tmp_path, "--source", "xplane", "--host", "127.0.0.1", "--port", str(port), "--no-joystick").wait_ready()
     try:
         with d.client("observer") as c:
@@ -177,7 +154,7 @@ def test_visual_mode_streams_our_pose(tmp_path: Path) -> None:
     from xplane.link import XPlaneLink
 
     port = free_port()
-    fake = FakeProcess(tmp_path, 12, port)
+    fake = FakeXPlaneProcess(tmp_path, 12, port)
     d = DaemonProcess(tmp_path, "c310", "--visual", "xplane", "--host", "127.0.0.1", "--port", str(port), "--no-joystick").wait_ready()
     try:
         with d.client("instructor") as c:
