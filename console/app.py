@@ -12,19 +12,22 @@ import functools
 import inspect
 import logging
 import math
+import socket
 import time
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+from textual import events
 from textual.app import App, ComposeResult, SystemCommand
 from textual.screen import Screen
 from textual.widget import Widget
 from textual.widgets import TabbedContent, TabPane, Tabs
 from textual.worker import Worker, WorkerState
 
-from console.dialogs import ChannelsDialog, ChoiceDialog, ConfirmDialog, HelpDialog, ManoeuvreDialog, NameDialog
+from console import export
+from console.dialogs import ChannelsDialog, ChoiceDialog, HelpDialog, ManoeuvreDialog, NameDialog
 from console.host import Reply, Then
-from console.keys import KEY_BY_ACTION, KEYS, TABS, TIME_SCALES, bindings, screen_titles
+from console.keys import KEY_BY_ACTION, KEYS, TABS, TIME_SCALES, Key, bindings, screen_titles, shown
 from console.link import Link, SimLink
 from console.messages import DaemonMessage, FrameArrived, LinkDown, LinkUp
 from console.panels.environment import EnvironmentPanel
@@ -32,13 +35,14 @@ from console.panels.events import EventLog
 from console.panels.failures import FailuresPanel
 from console.panels.loading import LoadingPanel
 from console.panels.observer import ObserverPanel
+from console.session_dialogs import NoteDialog, RecordDialog, ResetChoice, ResetDialog
 from console.store import Store
-from console.values import mapping
+from console.values import finite, mapping
 from console.widgets.envelope import CgEnvelope
 from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
-from console.widgets.strip import GROUPS, window_label
+from console.widgets.strip import GROUP_BY_KEY, GROUPS, window_label
 from console.widgets.views import AircraftViews
 from console.workers import start
 from ftelab.client import ClientError, CommandError
@@ -53,6 +57,10 @@ the whole screen through the dialog's tint (0.6 of a core at 160x48 at the full 
 STEP_S = 0.1
 """What one press of the step key advances while frozen."""
 WEATHER_EVENTS = frozenset({"weather", "storm", "gust"})
+ACTION_OF: dict[Key, tuple[str, tuple[object, ...]]] = {key: action for action, key in KEY_BY_ACTION.items()}
+KEYS_BY_KEY: dict[str, list[Key]] = {}
+for _k in KEYS:
+    KEYS_BY_KEY.setdefault(_k.key, []).append(_k)
 
 
 class ConsoleApp(App[None]):
@@ -73,6 +81,10 @@ class ConsoleApp(App[None]):
         self._behind_dialog: dict[str, float] = {}
         self.clock = time.time
         """Wall clock for the console's own events (link changes)."""
+        self.reset_choice = ResetChoice()
+        """What the instructor kept at the last reset (offered again)."""
+        self.record_choice: dict[str, Any] = {}
+        """The last recording dialog's choices (offered again)."""
         self.panels: dict[str, Widget] = {}
         """The screens' panels by tab id (queries would look in a dialog while one is open); each
         is also an attribute of its own type (``observer_panel``, ...)."""
@@ -351,6 +363,24 @@ class ConsoleApp(App[None]):
             return None  # the daemon's source cannot do it (X-Plane: no freeze, reset, snapshots)
         return True
 
+    def on_key(self, event: events.Key) -> None:
+        """A key that did nothing because it is greyed: say why (an observer's console, no link,
+        or a source that cannot do it) instead of staying silent."""
+        if len(self.screen_stack) > 1:
+            return
+        for k in KEYS_BY_KEY.get(event.key, ()):
+            name, params = ACTION_OF[k]
+            if (not k.screens or self.active_tab in k.screens) and self.check_action(name, params) is None:
+                self.notify(self._why_greyed(k), title=f"{shown(k)} {k.label}: not available", severity="warning", timeout=6)
+                return
+
+    def _why_greyed(self, k: Key) -> str:
+        if self.store.role != "instructor":
+            return f"this console is an observer: '{k.help}' changes the flight; only an instructor console may (no --observer)."
+        if not self.live:
+            return "no link to the daemon: nothing can be sent until it is back (see the header)."
+        return f"the daemon's source ({self.store.catalogue.get('source', '?')}) cannot do this: {k.help}."
+
     # --- actions --------------------------------------------------------------------------
     def action_show_tab(self, tab: str) -> None:
         self.tabs.active = tab
@@ -400,19 +430,30 @@ class ConsoleApp(App[None]):
         self.push_screen(ChoiceDialog("Recall a snapshot", options, empty="No snapshots saved yet (s saves one)."), recall)
 
     def action_reset(self) -> None:
-        def reset(yes: bool | None) -> None:
-            if yes:
-                self.command("reset", done="Reset to the initial condition")
+        start(self, self._reset, group="reset")
 
-        self.push_screen(
-            ConfirmDialog(
-                "Reset",
-                "Go back to the scenario's initial condition?\nThe current state is lost unless you saved a snapshot (s).",
-                yes="Reset",
-                danger=True,
-            ),
-            reset,
-        )
+    async def _reset(self) -> None:
+        """Ask the daemon what a reset would put back (its preview), let the instructor keep any
+        of it, then reset; the notice says what was kept and what was discarded."""
+        reply = await self.try_command("reset", preview=True)
+        if reply is None:
+            return
+        discards = reply.get("discards")
+        t_s = finite((self.store.latest or {}).get("t_s"))
+
+        def reset(args: dict[str, Any] | None) -> None:
+            if args is not None:
+                self.command("reset", then=self._say_reset, **args)
+
+        self.push_screen(ResetDialog(discards if isinstance(discards, list) else [], self.reset_choice, t_s=t_s), reset)
+
+    def _say_reset(self, reply: Reply | None) -> None:
+        if reply is None:
+            return
+        kept, discarded = (", ".join(map(str, reply.get(k) or [])) for k in ("kept", "discarded"))
+        parts = [f"kept {kept}" if kept else "", f"put back {discarded}" if discarded else ""]
+        said = "; ".join(p for p in parts if p)
+        self.notify(f"Reset to the initial condition{': ' + said if said else ''}")
 
     def action_trim(self) -> None:
         self.command("trim", done="Trimmed")
@@ -420,8 +461,50 @@ class ConsoleApp(App[None]):
     def action_toggle_record(self) -> None:
         if (self.store.latest or {}).get("recording", {}).get("active"):
             self.command("record_stop", done="Recording stopped: {path} ({rows} rows)")
-        else:
-            self.command("record_start", done="Recording to {path}")
+            return
+
+        def record(args: dict[str, Any] | None) -> None:
+            if args is not None:
+                self.command("record_start", then=self._say_recording, **args)
+
+        self.push_screen(RecordDialog(self._plotted_signals(), self.record_choice), record)
+
+    def _say_recording(self, reply: Reply | None) -> None:
+        if reply is None:
+            return
+        rate = finite(reply.get("rate_hz"))
+        host = reply.get("host")
+        where = f"{reply.get('path', '?')}" + (f" on {host}" if host else "")
+        self.notify(where + (f" at {rate:.4g} Hz" if rate else ""), title="Recording", timeout=10)
+        self._log_local("record", f"recording to {where}")
+
+    def _plotted_signals(self) -> list[str]:
+        """The signals the strip charts plot now, in their order."""
+        return list(dict.fromkeys(s for g in self.observer_panel.groups for s in GROUP_BY_KEY[g].signals))
+
+    def action_note(self) -> None:
+        def add(args: dict[str, Any] | None) -> None:
+            if args is not None:
+                self.command("note", done="Note added at t = {t_s:.1f} s", **args)
+
+        self.push_screen(NoteDialog(finite((self.store.latest or {}).get("t_s"))), add)
+
+    def action_export(self) -> None:
+        """Save the screen as SVG (and on Observer the charts' data as CSV) on this machine."""
+        tab = self.active_tab
+        stem = f"{tab}-{export.stamp()}"
+        try:
+            paths = [export.new_file(export.export_dir(), stem, ".svg", self.export_screenshot(title=f"ftelab {tab}"))]
+            if tab == "observer":
+                panel = self.observer_panel
+                names = self._plotted_signals()
+                t, cols = self.store.history(names, panel.window_s, 1_000_000)
+                paths.append(export.new_file(export.export_dir(), stem, ".csv", export.charts_csv(t, cols, names)))
+        except OSError as exc:
+            self.notify(f"{exc}", title="Export failed", severity="error", timeout=10)
+            return
+        self.notify("\n".join(map(str, paths)), title=f"Exported on {socket.gethostname()}", timeout=10)
+        self._log_local("export", "exported " + ", ".join(map(str, paths)))
 
     def action_manoeuvre(self) -> None:
         surfaces = self.store.catalogue.get("surfaces", {})
@@ -473,7 +556,7 @@ class ConsoleApp(App[None]):
     def get_system_commands(self, screen: Screen[object]) -> Iterable[SystemCommand]:
         yield from super().get_system_commands(screen)
         for k in KEYS:
-            name, params = next((a, p) for (a, p), key in KEY_BY_ACTION.items() if key is k)
+            name, params = ACTION_OF[k]
             if not self.check_action(name, params):
                 continue  # greyed (instructor only) or another screen's
             text = f"{screen_titles(k)}: {k.help}" if k.screens else k.help

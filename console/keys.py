@@ -73,7 +73,9 @@ KEYS: tuple[Key, ...] = (
     _flight("S", "snapshot_recall", "Recall", "recall a saved snapshot"),
     _flight("x", "reset", "Reset", "back to the scenario's initial condition (asks first)"),
     _flight("t", "trim", "Trim", "trim now at the current speed, altitude and heading", footer=False),
-    Key("r", "toggle_record", "Rec", "start or stop recording to CSV", instructor=True),
+    Key("r", "toggle_record", "Rec", "start a recording (rate, channels, columns) or stop it", instructor=True),
+    _flight("n", "note", "Note", "add a note at the current sim time to the session log (every console sees it)"),
+    Key("e", "export", "Export", "save what is on screen (an SVG picture; on Observer also the charts' data as CSV)"),
     _flight("m", "manoeuvre", "Manoeuvre", "inject a step, doublet or 3-2-1-1 on elevator, aileron or rudder"),
     *(
         Key(key, f"time_scale({direction})", label, help, instructor=True, footer=False, display=display, command="time_scale")
