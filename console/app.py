@@ -263,17 +263,8 @@ class ConsoleApp(App[None]):
         kind = msg.get("type")
         if kind == "event":
             self._add_event(msg)
-        elif kind == "alarm":
+        elif kind == "alarm":  # the board only: the daemon logs each raise and clear as an event of its own
             self.store.add_alarm(msg)
-            state = "raised" if msg.get("active") else "cleared"
-            self._add_event(
-                {
-                    "t_s": msg.get("t_s"),
-                    "wall_s": msg.get("wall_s"),
-                    "kind": "alarm",
-                    "message": f"{msg.get('id')} {state}: {msg.get('message', '')}",
-                }
-            )
             if msg.get("active"):
                 self.bell()
         elif kind == "goodbye":
