@@ -230,6 +230,9 @@ class ConsoleApp(App[None]):
             log.info("after connect: status: %s", exc)
         else:
             self.loading_panel.fill(mapping(status.get("loading")) or None)
+            if isinstance(status.get("session_log"), str):
+                host = status.get("host")
+                self._log_local("session", f"session test log: {status['session_log']}" + (f" on {host}" if isinstance(host, str) else ""))
             for alarm in status.get("alarms") or []:
                 if isinstance(alarm, dict):
                     self.store.add_alarm({**alarm, "active": True})
