@@ -1,11 +1,19 @@
-"""The Events screen: everything that happened, with the simulation time."""
+"""The Events screen: everything that happened, each with its sim time and wall-clock time.
+
+The texts are the daemon's (already in FTE units); the console adds only the times and the kind.
+A long message wraps under itself, not under the times, so the times stay a column.  The list
+follows the newest entry, at any size and after the log is rewritten in time order, unless the
+FTE scrolled up to read: it stays where it was until the FTE scrolls back to the end.
+"""
 
 from __future__ import annotations
 
 import time
 from typing import Any
 
+from rich.table import Table
 from rich.text import Text
+from textual.events import Resize
 from textual.widgets import RichLog
 
 KIND_STYLES = {
@@ -23,20 +31,33 @@ KIND_STYLES = {
     "weather": "blue",
     "gust": "blue",
     "storm": "blue",
+    "note": "bold green",
 }
+T_WIDTH = 12
+"""Room for ``t = 9999.9 s`` (later times widen the column)."""
+KIND_WIDTH = 9
 
 
-def event_line(event: dict[str, Any]) -> Text:
-    """``t=   12.34 s  14:03:07  command  freeze (by console)`` with the kind coloured."""
-    t = event.get("t_s")
-    wall = event.get("wall_s")
-    kind = str(event.get("kind", "?"))
-    line = Text(no_wrap=False)
-    line.append(f"t={t:9.2f} s " if isinstance(t, (int, float)) else "t=    --    ", "bold")
-    line.append(time.strftime("%H:%M:%S ", time.localtime(wall)) if isinstance(wall, (int, float)) else "--:--:-- ", "dim")
-    line.append(f"{kind:<9} ", KIND_STYLES.get(kind, ""))
-    line.append(str(event.get("message", "")))
-    return line
+def event_cells(event: dict[str, Any]) -> tuple[str, str, str, str]:
+    """(sim time, wall-clock time, kind, message): ``t = 44.9 s``, ``14:03:07``, ``command``, the
+    daemon's text.  A time the event does not carry is blank, not a placeholder."""
+    t, wall = event.get("t_s"), event.get("wall_s")
+    sim = f"t = {t:.1f} s" if isinstance(t, (int, float)) and not isinstance(t, bool) else ""
+    clock = time.strftime("%H:%M:%S", time.localtime(wall)) if isinstance(wall, (int, float)) and not isinstance(wall, bool) else ""
+    return sim, clock, str(event.get("kind", "?")), str(event.get("message", ""))
+
+
+def event_line(event: dict[str, Any]) -> Table:
+    """One event as a row: ``  t = 44.9 s 14:03:07 command   freeze (by console)``, the kind
+    coloured, the message wrapping in its own column."""
+    sim, clock, kind, message = event_cells(event)
+    row = Table.grid(padding=(0, 1))
+    row.add_column(justify="right", no_wrap=True, min_width=T_WIDTH, style="bold")
+    row.add_column(no_wrap=True, min_width=8, style="dim")
+    row.add_column(no_wrap=True, min_width=KIND_WIDTH, style=KIND_STYLES.get(kind, ""))
+    row.add_column(overflow="fold")
+    row.add_row(sim, clock, kind, Text(message))
+    return row
 
 
 class EventLog(RichLog):
@@ -45,13 +66,39 @@ class EventLog(RichLog):
     """
 
     def __init__(self, *, id: str | None = None) -> None:
-        super().__init__(max_lines=5000, wrap=True, markup=False, highlight=False, id=id)
+        super().__init__(max_lines=5000, wrap=True, markup=False, highlight=False, auto_scroll=False, id=id)
+        self.follow = True
+        """Whether the list keeps the newest entry in view (False once the FTE scrolled up)."""
+
+    def focus_main(self) -> None:
+        """The Events screen gives the log the focus: the arrows and page keys scroll it at once."""
+        self.focus()
+
+    def watch_scroll_y(self, old_value: float, new_value: float) -> None:
+        super().watch_scroll_y(old_value, new_value)
+        if self.size.height > 0:  # shown: a hidden log's scroll range is meaningless
+            self.follow = new_value >= self.max_scroll_y - 0.5
+
+    def on_resize(self, event: Resize) -> None:
+        """Shown (again) or resized: the newest entry back in view (RichLog writes what came while
+        it had no size now)."""
+        if self.follow:
+            self.scroll_end(animate=False, immediate=False, x_axis=False)
 
     def add(self, event: dict[str, Any]) -> None:
-        self.write(event_line(event))
+        self.write(event_line(event), scroll_end=False)
+        if self.follow:
+            self.scroll_end(animate=False, immediate=False, x_axis=False)
 
     def rewrite(self, events: list[dict[str, Any]]) -> None:
-        """Show ``events`` from the start (after merging a backlog)."""
+        """Show ``events`` from the start (after merging a backlog): at the end if the list was
+        following, else where the FTE was reading."""
+        follow, y = self.follow, self.scroll_y
         self.clear()
         for e in events:
-            self.add(e)
+            self.write(event_line(e), scroll_end=False)
+        self.follow = follow
+        if follow:
+            self.scroll_end(animate=False, immediate=False, x_axis=False)
+        else:
+            self.call_after_refresh(self.scroll_to, y=y, animate=False)

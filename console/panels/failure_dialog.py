@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 from textual.app import ComposeResult
 from textual.binding import Binding
@@ -47,6 +47,8 @@ STARTS = (
 )
 ENDS = (("none", "no end (until cleared)"), ("until", "until a sim time"), ("for", "for a duration"))
 MAX_TIME_S = 1e7
+NOW_REFRESH_S = 0.2
+"""How often the dialog's "t now" follows the frames."""
 SEED_MAX = 2**31
 
 
@@ -101,6 +103,10 @@ def param_range(p: dict[str, Any]) -> tuple[float, float]:
     lo = lo * f if isinstance(lo, (int, float)) else -math.inf
     hi = hi * f if isinstance(hi, (int, float)) else math.inf
     return (min(lo, hi), max(lo, hi))
+
+
+def now_hint(now_s: float) -> str:
+    return f"t now = {now_s:.1f} s.  enter or ctrl+s arms, escape cancels; tab moves."
 
 
 def _time(text: str, what: str) -> float:
@@ -191,12 +197,17 @@ class ScheduleDialog(SubmitDialog):
     ScheduleDialog .buttons Button { margin-right: 2; }
     """
 
-    def __init__(self, item: FailureItem, signals: list[str], *, mode: str | None = None, now_s: float = 0.0) -> None:
+    def __init__(
+        self, item: FailureItem, signals: list[str], *, mode: str | None = None, sim_time: Callable[[], float | None] = lambda: None
+    ) -> None:
+        """``sim_time``: the sim time of the newest frame (None before the first), read while the
+        dialog is open so "t now" and the end-time check follow the flight."""
         super().__init__()
         self.item = item
         self.signals = [s for s in signals if s in SIGNALS] or list(DEFAULT_SIGNALS)
         self.mode = mode if mode in item.modes else item.first_mode
-        self.now_s = now_s
+        self.sim_time = sim_time
+        self.now_s = sim_time() or 0.0
 
     # --- layout ---------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
@@ -234,7 +245,7 @@ class ScheduleDialog(SubmitDialog):
                 yield self._row("  until sim time", Input("", compact=True, id="until"), "s", kind="until")
                 yield self._row("  for", Input("30", compact=True, id="for"), "s", kind="for")
             yield Static("", id="error")
-            yield Label(f"t now = {self.now_s:.1f} s.  enter or ctrl+s arms, escape cancels; tab moves.", classes="hint")
+            yield Label(now_hint(self.now_s), classes="hint", id="now")
             yield self.buttons("Arm", variant="error")
 
     @staticmethod
@@ -257,6 +268,14 @@ class ScheduleDialog(SubmitDialog):
     def on_mount(self) -> None:
         self._show_rows()
         self.query_one("#mode", Select).focus()
+        self.set_interval(NOW_REFRESH_S, self._show_now)
+
+    def _show_now(self) -> None:
+        """Only the hint's label changes: the fields are never touched while the FTE types."""
+        now = self.sim_time()
+        if now is not None and now != self.now_s:
+            self.now_s = now
+            self.query_one("#now", Label).update(now_hint(now))
 
     def on_select_changed(self, event: Select.Changed) -> None:
         event.stop()

@@ -1,27 +1,31 @@
-"""The Failures screen: the aircraft's failure catalogue grouped by system, the armed failures with
-their countdown and the active ones, highlighted.
+"""The Failures screen: the aircraft's failure catalogue grouped by system, the active failures,
+the armed ones with their countdown (or a crossing's distance to go), and the history of what was
+armed, fired, ended, cleared, disarmed and replaced, with the sim times.
 
-Everything comes from the daemon: the catalogue from the welcome, the armed and active lists from
+Everything comes from the daemon: the catalogue from the welcome, the lists and the history from
 the ``failures`` command, asked twice a second while this screen is shown and at once after each
-command (whose reply carries the lists too).  Keys (``console.keys``): ``f`` fails the selected
-item now in its first mode, ``F`` (or enter) opens the schedule dialog, ``u`` clears the selected
-item, ``U`` clears everything after a y/n.
+command (whose reply carries the lists too); between two answers the countdowns and the watched
+values move on with the frames (:mod:`console.panels.failure_texts`).  Keys (``console.keys``):
+``f`` fails the selected item now in its first mode, ``F`` (or enter) opens the schedule dialog,
+``u`` clears the selected item, ``U`` clears everything after a y/n.  Arming an item that is
+already armed asks first whether to replace the earlier arm (the daemon refuses a second one).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from rich.console import Group
-from rich.table import Table
 from rich.text import Text
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Vertical, VerticalScroll
+from textual.events import Resize
 from textual.widgets import DataTable, Static
 
 from console.dialogs import ConfirmDialog
 from console.host import Console, Reply
-from console.panels.failure_dialog import SIGNALS, FailureItem, ScheduleDialog, crossing_signals, failure_items, param_display
+from console.panels.failure_dialog import FailureItem, ScheduleDialog, crossing_signals, failure_items
+from console.panels.failure_tables import CatalogueLayout, active_table, armed_table, catalogue_layout, history_table
+from console.panels.failure_texts import arm_summary, end_text, fires_at, history_from_events, history_from_listing, trigger_text
 from console.store import Store
 from console.values import finite
 from console.workers import start
@@ -29,60 +33,22 @@ from ftelab.client import ClientError, CommandError
 
 POLL_S = 0.5
 SYSTEMS = ("engines", "flight controls", "instruments")
+LISTS = ("armed", "active")
 
 
-def _t(v: float) -> str:
-    """A time to 0.1 s, without trailing zeros: 120, 367.9."""
-    return f"{round(v, 1):g}"
-
-
-def trigger_text(e: dict[str, Any]) -> str:
-    """When an armed failure starts and ends, in FTE units (from its ``fail`` arguments)."""
-    if finite(e.get("at_s")) is not None:
-        start = f"at t = {_t(e['at_s'])} s"
-    elif finite(e.get("after_s")) is not None:
-        start = f"after {_t(e['after_s'])} s"
-    elif isinstance(e.get("signal"), str) and finite(e.get("value")) is not None:
-        name, unit, factor = SIGNALS.get(e["signal"], (e["signal"], "SI", 1.0))
-        verb = "falls below" if e.get("sense") == "falling" else "rises above"
-        start = f"when {name} {verb} {e['value'] * factor:.5g} {unit}"
-    elif finite(e.get("mtbf_s")) is not None:
-        start = f"random, MTBF {e['mtbf_s']:g} s, seed {e.get('seed', 0)}"
-    else:
-        start = str(e.get("trigger") or "now")
-    return start + end_text(e)
-
-
-def end_text(e: dict[str, Any]) -> str:
-    if finite(e.get("until_s")) is not None:
-        return f", until t = {_t(e['until_s'])} s"
-    if finite(e.get("for_s")) is not None:
-        return f", for {_t(e['for_s'])} s"
-    return ""
-
-
-def mode_text(e: dict[str, Any], items: dict[str, FailureItem]) -> str:
-    """``power loss 50 %``, ``jam -2.0 deg``: the mode and its parameters in FTE units."""
-    mode = str(e.get("mode", "?"))
-    item = items.get(str(e.get("id")))
-    parts = [mode.replace("_", " ")]
-    for p in item.modes.get(mode, ()) if item else ():
-        v = finite(e.get(p["name"]))
-        if v is not None:
-            _, unit, factor = param_display(p)
-            parts.append(f"{v * factor:+.3g}" if p["name"] == "direction" else f"{v * factor:.4g} {unit}".rstrip())
-    return " ".join(parts)
-
-
-class FailuresPanel(Horizontal):
+class FailuresPanel(Vertical):
     DEFAULT_CSS = """
-    FailuresPanel { height: 1fr; }
-    FailuresPanel #fail-left { width: 1fr; height: 1fr; }
+    FailuresPanel { height: 1fr; layout: vertical; }
+    FailuresPanel #fail-left { height: auto; max-height: 50%; }
     FailuresPanel #fail-title { height: auto; padding: 0 1; }
-    FailuresPanel #failure-table { height: 1fr; }
-    FailuresPanel #fail-right { width: 72; height: 1fr; padding: 0 1; }
+    FailuresPanel #failure-table { height: auto; max-height: 24; }
+    FailuresPanel #fail-lists { height: 1fr; padding: 0 1; }
     FailuresPanel #fail-active { height: auto; }
     FailuresPanel #fail-armed { height: auto; margin-top: 1; }
+    FailuresPanel #fail-history { height: auto; margin-top: 1; }
+    .-narrow FailuresPanel #failure-table { height: 1fr; max-height: 100%; }
+    .-narrow FailuresPanel #fail-lists { height: 2fr; }
+    .-narrow FailuresPanel #fail-armed, .-narrow FailuresPanel #fail-history { margin-top: 0; }
     """
 
     def __init__(self, store: Store, console: Console, *, id: str | None = None) -> None:
@@ -90,50 +56,50 @@ class FailuresPanel(Horizontal):
         self.store = store
         self.console = console
         self.items: dict[str, FailureItem] = {}
-        self.listing: dict[str, list[dict[str, Any]]] = {"armed": [], "active": []}
+        self.listing: dict[str, list[dict[str, Any]]] = {k: [] for k in LISTS}
+        self.history: list[dict[str, Any]] | None = None
+        """The daemon's history of the failures (None: it keeps none; the events seen stand in)."""
         self._listing_t: float | None = None
         """Sim time the listing's countdowns refer to (they run on from it with the frames)."""
-        self._built_for: tuple[str, ...] | None = None
+        self._built_for: tuple[tuple[str, ...], CatalogueLayout] | None = None
+        self.cat_layout: CatalogueLayout = catalogue_layout([], 160)
         self.table: DataTable[str | Text] = DataTable(id="failure-table", cursor_type="row", zebra_stripes=True)
         self.heading = Static("", id="fail-title")
         self.active_box = Static("", id="fail-active")
         self.armed_box = Static("", id="fail-armed")
+        self.history_box = Static("", id="fail-history")
 
     def compose(self) -> ComposeResult:
         with Vertical(id="fail-left"):
             yield self.heading
             yield self.table
-        with Vertical(id="fail-right"):
+        with VerticalScroll(id="fail-lists"):
             yield self.active_box
             yield self.armed_box
+            yield self.history_box
 
     def on_mount(self) -> None:
         self.reload()
         self.set_interval(POLL_S, self._poll_tick)
+
+    def on_resize(self, event: Resize) -> None:
+        self.reload()  # the columns that fit the new width (rebuilt only if they change)
 
     def focus_main(self) -> None:
         self.table.focus()
 
     # --- catalogue ------------------------------------------------------------------------
     def reload(self) -> None:
-        """(Re)build the table from the catalogue (a new daemon or aircraft)."""
+        """(Re)build the table from the catalogue (a new daemon or aircraft, or a width that
+        takes other columns)."""
         items = failure_items(self.store.catalogue)
         self.items = {it.id: it for it in items}
-        key = tuple(self.items)
+        width = self.size.width or self.app.size.width
+        self.cat_layout = catalogue_layout(items, width)
+        key = (tuple(self.items), self.cat_layout)
         if key != self._built_for:
             self._built_for = key
-            self.table.clear(columns=True)
-            self.table.add_column("system", key="system")
-            self.table.add_column("id", key="id")
-            self.table.add_column("state", key="state", width=22)
-            self.table.add_column("item", key="item")
-            self.table.add_column("modes", key="modes")
-            order = {s: i for i, s in enumerate(SYSTEMS)}
-            last = None
-            for it in sorted(items, key=lambda it: order.get(it.system, len(SYSTEMS))):
-                system = Text(it.system, style="bold") if it.system != last else ""
-                last = it.system
-                self.table.add_row(system, it.id, "", it.label, ", ".join(m.replace("_", " ") for m in it.modes), key=it.id)
+            self._build_table(items)
         cat = self.store.catalogue
         if not cat:
             self.heading.update(Text("Not connected to a daemon yet.", style="dim"))
@@ -142,6 +108,27 @@ class FailuresPanel(Horizontal):
         else:
             self.heading.update(Text.assemble(("Failures this aircraft offers", "bold"), ("   ↑↓ select, enter schedules", "dim")))
         self._show_listing()
+
+    def _build_table(self, items: list[FailureItem]) -> None:
+        lay = self.cat_layout
+        row = self.table.cursor_row
+        self.table.clear(columns=True)
+        for col, width in lay.widths(items).items():
+            self.table.add_column(col, key=col, width=width)
+        order = {s: i for i, s in enumerate(SYSTEMS)}
+        last = None
+        for it in sorted(items, key=lambda it: order.get(it.system, len(SYSTEMS))):
+            cells: dict[str, str | Text] = {
+                "system": Text(lay.system(it.system), style="bold") if it.system != last else "",
+                "id": it.id,
+                "state": "",
+                "item": it.label,
+                "modes": lay.modes(it),
+            }
+            last = it.system
+            self.table.add_row(*(cells[c] for c in lay.columns), key=it.id)
+        if items:
+            self.table.move_cursor(row=min(row, len(items) - 1))
 
     @property
     def selected(self) -> FailureItem | None:
@@ -171,78 +158,41 @@ class FailuresPanel(Horizontal):
     def set_listing(self, listing: Reply | None) -> None:
         if not isinstance(listing, dict):
             return
-        self.listing = {k: [e for e in listing.get(k) or [] if isinstance(e, dict)] for k in ("armed", "active")}
+        self.listing = {k: [e for e in listing.get(k) or [] if isinstance(e, dict)] for k in LISTS}
+        self.history = history_from_listing(listing)
         # the countdowns refer to the daemon's sim time of the reply (older daemons: the last frame)
         given = finite(listing.get("t_s"))
-        self._listing_t = given if given is not None else finite((self.store.latest or {}).get("t_s"))
+        self._listing_t = given if given is not None else self._now()
         self._show_listing()
 
-    def _elapsed(self) -> float:
-        now = finite((self.store.latest or {}).get("t_s"))
-        return max(0.0, now - self._listing_t) if now is not None and self._listing_t is not None else 0.0
+    def _now(self) -> float | None:
+        return finite((self.store.latest or {}).get("t_s"))
 
     def update_view(self) -> None:
-        """Repaint the countdowns (the app's 10 Hz tick while this screen is shown)."""
+        """Repaint the countdowns (the app's tick while this screen is shown)."""
         self._show_listing()
 
     def _show_listing(self) -> None:
-        dt = self._elapsed()
-        active, armed = self.listing["active"], self.listing["armed"]
-        head = Text(f" ACTIVE ({len(active)}) ", style="bold white on red") if active else Text("Active: none", style="bold")
-        if active:
-            t = Table(expand=True, box=None, padding=(0, 1), show_edge=False)
-            t.add_column("id", style="bold red", no_wrap=True)
-            t.add_column("mode", style="red")
-            t.add_column("since", no_wrap=True)
-            t.add_column("ends in", justify="right", no_wrap=True)
-            for e in active:
-                ends = finite(e.get("ends_in_s"))
-                since = finite(e.get("since_s"))
-                t.add_row(
-                    str(e.get("id")),
-                    mode_text(e, self.items),
-                    f"t={since:.1f} s" if since is not None else "?",
-                    f"{max(0.0, ends - dt):.1f} s" if ends is not None else "—",
-                )
-            self.active_box.update(Group(head, t))
+        style, now, values = self.cat_layout.style, self._now(), self.store.values
+        times = {"listing_t": self._listing_t, "now": now, "values": values}
+        self.active_box.update(active_table(self.listing["active"], self.items, style=style, **times))
+        self.armed_box.update(armed_table(self.listing["armed"], self.items, style=style, **times))
+        if self.history is not None:
+            self.history_box.update(history_table(self.history, style=style, source="from the daemon"))
         else:
-            self.active_box.update(head)
-        head = Text(f" ARMED ({len(armed)}) ", style="bold black on yellow") if armed else Text("Armed: none", style="bold")
-        if armed:
-            a = Table(expand=True, box=None, padding=(0, 1), show_edge=False)
-            a.add_column("#", justify="right", style="dim", no_wrap=True)
-            a.add_column("id", style="bold yellow", no_wrap=True)
-            a.add_column("mode")
-            a.add_column("trigger")
-            a.add_column("fires in", justify="right", no_wrap=True)
-            for e in armed:
-                fires = finite(e.get("fires_in_s"))
-                a.add_row(
-                    str(e.get("uid", "")),
-                    str(e.get("id")),
-                    mode_text(e, self.items),
-                    trigger_text(e),
-                    f"{max(0.0, fires - dt):.1f} s" if fires is not None else "on trigger",
-                )
-            self.armed_box.update(Group(head, a))
-        else:
-            self.armed_box.update(head)
+            seen = history_from_events(self.store.events)
+            self.history_box.update(history_table(seen, style=style, source="the failure events this console saw"))
         self._show_states()
 
     def _show_states(self) -> None:
         if not self.items or self.table.row_count == 0:
             return
-        active = {str(e.get("id")): e for e in self.listing["active"]}
+        active = {str(e.get("id")): str(e.get("mode", "")) for e in self.listing["active"]}
         armed: dict[str, int] = {}
         for e in self.listing["armed"]:
             armed[str(e.get("id"))] = armed.get(str(e.get("id")), 0) + 1
         for fid in self.items:
-            if fid in active:
-                cell = Text(f" FAILED {str(active[fid].get('mode', '')).replace('_', ' ')} ", style="bold white on red")
-            elif fid in armed:
-                cell = Text(f"armed ×{armed[fid]}", style="bold yellow")
-            else:
-                cell = Text("ok", style="dim")
+            cell = self.cat_layout.state(active.get(fid), armed.get(fid, 0))
             try:
                 if str(self.table.get_cell(fid, "state")) != str(cell):
                     self.table.update_cell(fid, "state", cell)
@@ -269,24 +219,77 @@ class FailuresPanel(Horizontal):
         if it.needs_values(it.first_mode):
             self.action_schedule()
             return
-        self.console.command(
-            "fail", done=f"{it.id} {it.first_mode.replace('_', ' ')}: failed now", then=self._after, id=it.id, mode=it.first_mode
-        )
+        self.arm({"id": it.id, "mode": it.first_mode})
 
     def action_schedule(self) -> None:
         it = self._item_or_say()
         if it is None:
             return
-        now = finite((self.store.latest or {}).get("t_s")) or 0.0
 
         def arm(args: dict[str, Any] | None) -> None:
             if args:
-                what = f"{args['id']} {args['mode'].replace('_', ' ')}: " + (
-                    "failed now" + end_text(args) if trigger_text(args).startswith("now") else f"armed ({trigger_text(args)})"
-                )
-                self.console.command("fail", done=what, then=self._after, **args)
+                self.arm(args)
 
-        self.app.push_screen(ScheduleDialog(it, crossing_signals(self.store.catalogue), now_s=now), arm)
+        self.app.push_screen(ScheduleDialog(it, crossing_signals(self.store.catalogue), sim_time=self._now), arm)
+
+    def arm(self, args: dict[str, Any]) -> None:
+        """Send ``fail`` with ``args``; an item already armed asks first whether to replace it."""
+        if self._existing(args["id"]):
+            self._ask_replace(args)
+        else:
+            start(self, lambda: self._send_fail(args), group=f"fail-{args['id']}", exclusive=False)
+
+    def _existing(self, fid: str) -> list[dict[str, Any]]:
+        return [e for e in self.listing["armed"] if str(e.get("id")) == fid]
+
+    def _ask_replace(self, args: dict[str, Any]) -> None:
+        fid = args["id"]
+        arms = "; ".join(arm_summary(e, listing_t=self._listing_t, now=self._now()) for e in self._existing(fid))
+
+        def answer(yes: bool | None) -> None:
+            if yes:
+                start(self, lambda: self._send_fail(args, replace=True), group=f"fail-{fid}", exclusive=False)
+
+        self.app.push_screen(ConfirmDialog("Already armed", f"{fid} is already armed ({arms}). Replace it?", yes="Replace"), answer)
+
+    def _replace_argument(self) -> bool:
+        """Whether the daemon takes ``replace`` on ``fail`` (its command list says; one that does
+        not list its commands is taken at the contract's word)."""
+        for c in self.store.catalogue.get("commands") or []:
+            if c.get("name") == "fail":
+                return any(isinstance(a, dict) and a.get("name") == "replace" for a in c.get("args") or [])
+        return True
+
+    async def _send_fail(self, args: dict[str, Any], *, replace: bool = False) -> None:
+        """Arm; on a refusal, look whether the item turned out to be armed already (another
+        console armed it since the last listing): then ask about replacing it."""
+        if replace and not self._replace_argument():  # an older daemon: disarm the earlier arms first
+            for e in self._existing(args["id"]):
+                if isinstance(e.get("uid"), int):
+                    await self.console.try_command("failure_disarm", uid=e["uid"])
+            replace = False
+        refused: list[str] = []
+        extra = {"replace": True} if replace else {}
+        result = await self.console.try_command("fail", on_error=refused.append, **args, **extra)
+        if result is None:
+            await self._poll()
+            if refused and not replace and self._existing(args["id"]):
+                self._ask_replace(args)
+            return
+        self._after(result)
+        self.app.notify(self._armed_text(args, result))
+
+    def _armed_text(self, args: dict[str, Any], result: Reply) -> str:
+        what = f"{args['id']} {args['mode'].replace('_', ' ')}: "
+        trigger = trigger_text(args)
+        if trigger.startswith("now"):
+            return what + "failed now" + end_text(args)
+        at = finite(result.get("fires_at_t_s"))
+        if at is None:  # an older daemon: the listing's entry of this uid
+            entry = next((e for e in self.listing["armed"] if e.get("uid") == result.get("uid")), None)
+            at = fires_at(entry, self._listing_t) if entry else None
+        fires = f", fires at t = {at:.1f} s" if at is not None else ""
+        return what + f"armed ({trigger}){fires}"
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         event.stop()
