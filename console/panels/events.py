@@ -9,6 +9,7 @@ FTE scrolled up to read: it stays where it was until the FTE scrolls back to the
 from __future__ import annotations
 
 import time
+from collections import deque
 from typing import Any
 
 from rich.table import Table
@@ -36,6 +37,11 @@ KIND_STYLES = {
 T_WIDTH = 12
 """Room for ``t = 9999.9 s`` (later times widen the column)."""
 KIND_WIDTH = 9
+MAX_EVENTS = 5000
+MAX_LINES = 20000
+"""Rendered lines kept (a long event wraps over several)."""
+SCROLLBAR = 2
+MIN_WIDTH = 40
 
 
 def event_cells(event: dict[str, Any]) -> tuple[str, str, str, str]:
@@ -66,13 +72,22 @@ class EventLog(RichLog):
     """
 
     def __init__(self, *, id: str | None = None) -> None:
-        super().__init__(max_lines=5000, wrap=True, markup=False, highlight=False, auto_scroll=False, id=id)
+        super().__init__(max_lines=MAX_LINES, wrap=True, markup=False, highlight=False, auto_scroll=False, id=id)
         self.follow = True
         """Whether the list keeps the newest entry in view (False once the FTE scrolled up)."""
+        self.events: deque[dict[str, Any]] = deque(maxlen=MAX_EVENTS)
+        """What is shown, to render it again at another width."""
+        self._width = 0
+        """The width the lines are rendered at (a log hidden behind another tab has none of its own)."""
 
     def focus_main(self) -> None:
         """The Events screen gives the log the focus: the arrows and page keys scroll it at once."""
         self.focus()
+
+    def _render_width(self) -> int:
+        """The shown width less the scrollbar's (kept free so a scrollbar never re-wraps a line)."""
+        width = self.size.width or self._width + SCROLLBAR or self.app.size.width
+        return max(MIN_WIDTH, width - SCROLLBAR)
 
     def watch_scroll_y(self, old_value: float, new_value: float) -> None:
         super().watch_scroll_y(old_value, new_value)
@@ -80,23 +95,32 @@ class EventLog(RichLog):
             self.follow = new_value >= self.max_scroll_y - 0.5
 
     def on_resize(self, event: Resize) -> None:
-        """Shown (again) or resized: the newest entry back in view (RichLog writes what came while
-        it had no size now)."""
-        if self.follow:
+        """Shown (again) or resized: the lines at the new width, the newest entry back in view."""
+        if event.size.width and self._render_width() != self._width:
+            self._render_all()
+        elif self.follow:
             self.scroll_end(animate=False, immediate=False, x_axis=False)
 
     def add(self, event: dict[str, Any]) -> None:
-        self.write(event_line(event), scroll_end=False)
+        self.events.append(event)
+        self._width = self._width or self._render_width()
+        self.write(event_line(event), width=self._width, scroll_end=False)
         if self.follow:
             self.scroll_end(animate=False, immediate=False, x_axis=False)
 
     def rewrite(self, events: list[dict[str, Any]]) -> None:
         """Show ``events`` from the start (after merging a backlog): at the end if the list was
         following, else where the FTE was reading."""
+        self.events.clear()
+        self.events.extend(events)
+        self._render_all()
+
+    def _render_all(self) -> None:
         follow, y = self.follow, self.scroll_y
         self.clear()
-        for e in events:
-            self.write(event_line(e), scroll_end=False)
+        self._width = self._render_width()
+        for e in self.events:
+            self.write(event_line(e), width=self._width, scroll_end=False)
         self.follow = follow
         if follow:
             self.scroll_end(animate=False, immediate=False, x_axis=False)

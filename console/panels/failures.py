@@ -13,6 +13,7 @@ already armed asks first whether to replace the earlier arm (the daemon refuses 
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 from rich.text import Text
@@ -237,7 +238,7 @@ class FailuresPanel(Vertical):
         if self._existing(args["id"]):
             self._ask_replace(args)
         else:
-            start(self, lambda: self._send_fail(args), group=f"fail-{args['id']}", exclusive=False)
+            start(self, functools.partial(self._send_fail, args), group=f"fail-{args['id']}", exclusive=False)
 
     def _existing(self, fid: str) -> list[dict[str, Any]]:
         return [e for e in self.listing["armed"] if str(e.get("id")) == fid]
@@ -248,7 +249,7 @@ class FailuresPanel(Vertical):
 
         def answer(yes: bool | None) -> None:
             if yes:
-                start(self, lambda: self._send_fail(args, replace=True), group=f"fail-{fid}", exclusive=False)
+                start(self, functools.partial(self._send_fail, args, replace=True), group=f"fail-{fid}", exclusive=False)
 
         self.app.push_screen(ConfirmDialog("Already armed", f"{fid} is already armed ({arms}). Replace it?", yes="Replace"), answer)
 
