@@ -109,14 +109,16 @@ class EventLog(RichLog):
             self.scroll_end(animate=False, immediate=False, x_axis=False)
 
     def rewrite(self, events: list[dict[str, Any]]) -> None:
-        """Show ``events`` from the start (after merging a backlog): at the end if the list was
-        following, else where the FTE was reading."""
+        """Show ``events`` from the start (after merging a backlog, or an event older than those
+        shown): at the end if the list was following, else where the FTE was reading."""
         self.events.clear()
         self.events.extend(events)
         self._render_all()
 
     def _render_all(self) -> None:
-        follow, y = self.follow, self.scroll_y
+        """Render every event again; a list that was not following keeps its distance from the
+        end, so what the FTE reads stays in view when an older event is put in before it."""
+        follow, from_end = self.follow, self.max_scroll_y - self.scroll_y
         self.clear()
         self._width = self._render_width()
         for e in self.events:
@@ -125,4 +127,4 @@ class EventLog(RichLog):
         if follow:
             self.scroll_end(animate=False, immediate=False, x_axis=False)
         else:
-            self.call_after_refresh(self.scroll_to, y=y, animate=False)
+            self.call_after_refresh(lambda: self.scroll_to(y=self.max_scroll_y - from_end, animate=False))

@@ -175,9 +175,9 @@ class FailuresPanel(Vertical):
 
     def _show_listing(self) -> None:
         style, now, values = self.cat_layout.style, self._now(), self.store.values
-        times = {"listing_t": self._listing_t, "now": now, "values": values}
-        self.active_box.update(active_table(self.listing["active"], self.items, style=style, **times))
-        self.armed_box.update(armed_table(self.listing["armed"], self.items, style=style, **times))
+        t0 = self._listing_t
+        self.active_box.update(active_table(self.listing["active"], self.items, style=style, listing_t=t0, now=now, values=values))
+        self.armed_box.update(armed_table(self.listing["armed"], self.items, style=style, listing_t=t0, now=now, values=values))
         if self.history is not None:
             self.history_box.update(history_table(self.history, style=style, source="from the daemon"))
         else:
@@ -270,8 +270,8 @@ class FailuresPanel(Vertical):
                     await self.console.try_command("failure_disarm", uid=e["uid"])
             replace = False
         refused: list[str] = []
-        extra = {"replace": True} if replace else {}
-        result = await self.console.try_command("fail", on_error=refused.append, **args, **extra)
+        sent = {**args, "replace": True} if replace else args
+        result = await self.console.try_command("fail", on_error=refused.append, **sent)
         if result is None:
             await self._poll()
             if refused and not replace and self._existing(args["id"]):

@@ -178,7 +178,7 @@ async def test_bad_values_are_refused_in_the_dialog_and_a_crossing_is_armed_in_s
         (armed,) = ask(daemon, "failures")["armed"]
         assert (armed["id"], armed["mode"], armed["signal"], armed["sense"]) == ("engine.2", "power_loss", "alt_msl_m", "rising")
         assert armed["value"] == pytest.approx(25000 * M_PER_FT) and armed["percent"] == pytest.approx(50.0)
-        await until(pilot, lambda: "altitude MSL rises above 25000 ft" in text_of(panel.armed_box), 3.0, "the trigger in ft")
+        await until(pilot, lambda: "altitude MSL rises above 25 000 ft" in text_of(panel.armed_box), 3.0, "the trigger in ft")
 
         await pilot.press("U")
         await until(pilot, lambda: isinstance(app.screen, ConfirmDialog), what="the clear-all confirmation")
@@ -192,6 +192,42 @@ async def test_bad_values_are_refused_in_the_dialog_and_a_crossing_is_armed_in_s
             lambda: any(e.get("kind") == "error" and "failure_clear" in e.get("message", "") for e in app.store.events),
             what="the refusal in the log",
         )
+
+
+async def test_a_second_arm_from_the_keyboard_asks_and_replaces_the_first(daemon: DaemonProcess) -> None:
+    """Issue 17: a second arm on an armed item asks first ("engine.1 is already armed (fires at
+    t = ...). Replace it?") and on yes leaves the daemon with the new arm only.  Written against the
+    wire contract of issue 17 (``replace = true``); a daemon from before it takes the console's
+    fallback (it disarms the earlier arm first), so this passes on either side of the merge."""
+    app = ConsoleApp(daemon.socket)
+    async with app.run_test(size=(160, 48)) as pilot:
+        await connected(pilot, app)
+        panel = await on_failures(pilot, app, "engine.1")
+        await pilot.press("space")  # frozen: the fire times stay put while the test looks
+        await until(pilot, lambda: app.store.latest["state"] == "frozen", what="frozen")
+        for delay in ("100", "200"):
+            await pilot.press("F")
+            await until(pilot, lambda: isinstance(app.screen, ScheduleDialog), what="the schedule dialog")
+            await choose(pilot, "start", "after")
+            await type_into(pilot, "after", delay)
+            await pilot.press("enter")
+            await until(pilot, lambda: not isinstance(app.screen, ScheduleDialog), what="the dialog to close")
+            if delay == "100":
+                await until(pilot, lambda: len(ask(daemon, "failures")["armed"]) == 1, 5.0, "the first arm in the daemon")
+                (first,) = ask(daemon, "failures")["armed"]
+                at = first.get("fires_at_t_s") or (ask(daemon, "failures")["t_s"] + first["fires_in_s"])
+                await until(pilot, lambda: f"at t = {at:.1f} s" in text_of(panel.armed_box), 3.0, "the fire time")
+        await until(pilot, lambda: isinstance(app.screen, ConfirmDialog), what="the replace question")
+        assert f"engine.1 is already armed (fires at t = {at:.1f} s). Replace it?" in " ".join(
+            " ".join(text_of(w) for w in app.screen.query(Static)).split()
+        )
+        await pilot.press("y")
+        await until(pilot, lambda: [a.get("after_s") for a in ask(daemon, "failures")["armed"]] == [200.0], 5.0, "the new arm only")
+        await pilot.press("U")
+        await until(pilot, lambda: isinstance(app.screen, ConfirmDialog), what="the clear-all confirmation")
+        await pilot.press("y")
+        await until(pilot, lambda: _no_failures(ask(daemon, "failures")), 5.0, "the lists empty")
+        await pilot.press("space")
 
 
 async def test_crosswind_and_turbulence_apply_at_once_and_a_bad_layer_order_changes_nothing(daemon: DaemonProcess) -> None:

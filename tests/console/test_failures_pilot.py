@@ -24,8 +24,8 @@ from console.messages import FrameArrived, LinkUp
 from console.panels.failure_dialog import ScheduleDialog
 from ftelab.client import ClientError, CommandError
 from sim_core.units import M_PER_FT
-from tests.console.test_env_failures_live import choose
 from tests.console.test_console_live import type_into
+from tests.console.test_env_failures_live import choose
 
 DEG = 0.017453292519943295
 """rad per deg."""
@@ -122,7 +122,11 @@ class FakeDaemon:
     def listing(self) -> dict[str, Any]:
         if self.stale is not None:
             return copy.deepcopy(self.stale)
-        out: dict[str, Any] = {"t_s": self.t, "armed": [] if self.hidden else copy.deepcopy(self.armed), "active": copy.deepcopy(self.active)}
+        out: dict[str, Any] = {
+            "t_s": self.t,
+            "armed": [] if self.hidden else copy.deepcopy(self.armed),
+            "active": copy.deepcopy(self.active),
+        }
         for e in out["armed"]:
             if "fires_at_t_s" in e and e["fires_at_t_s"] is not None:
                 e["fires_in_s"] = e["fires_at_t_s"] - self.t
@@ -147,7 +151,8 @@ class FakeDaemon:
                 self.hidden = False
                 at = earlier[0].get("fires_at_t_s")
                 raise CommandError(
-                    "bad_args", f"{args['id']} is already armed (uid {earlier[0]['uid']}, fires at t = {at:.1f} s): disarm it or send replace = true"
+                    "bad_args",
+                    f"{args['id']} is already armed (uid {earlier[0]['uid']}, fires at t = {at:.1f} s): disarm it or send replace = true",
                 )
             for e in earlier if replace else []:
                 self.armed.remove(e)
@@ -362,7 +367,7 @@ async def test_the_mode_columns_are_never_cut(size: tuple[int, int], modes: str,
 
 
 async def test_the_schedule_dialogs_time_follows_the_flight_without_touching_the_fields() -> None:
-    """"t now" follows the frames (6.0 s, then 7.5 s) while the FTE types a value: the keystrokes
+    """ "t now" follows the frames (6.0 s, then 7.5 s) while the FTE types a value: the keystrokes
     before and after the update land in the same field, which keeps the focus."""
     app, link = start_app(t=6.0)
     async with app.run_test(size=(160, 48)) as pilot:
