@@ -35,6 +35,8 @@ from ftelab.client import ClientError, CommandError
 POLL_S = 0.5
 SYSTEMS = ("engines", "flight controls", "instruments")
 LISTS = ("armed", "active")
+FALLBACK_SOURCE = "the failure events this console saw"
+"""Whose history it is when the daemon keeps none."""
 
 
 class FailuresPanel(Vertical):
@@ -63,6 +65,7 @@ class FailuresPanel(Vertical):
         self._listing_t: float | None = None
         """Sim time the listing's countdowns refer to (they run on from it with the frames)."""
         self._built_for: tuple[tuple[str, ...], CatalogueLayout] | None = None
+        self._history_shown: tuple[str, str, int, str] | None = None
         self.cat_layout: CatalogueLayout = catalogue_layout([], 160)
         self.table: DataTable[str | Text] = DataTable(id="failure-table", cursor_type="row", zebra_stripes=True)
         self.heading = Static("", id="fail-title")
@@ -178,11 +181,13 @@ class FailuresPanel(Vertical):
         t0 = self._listing_t
         self.active_box.update(active_table(self.listing["active"], self.items, style=style, listing_t=t0, now=now, values=values))
         self.armed_box.update(armed_table(self.listing["armed"], self.items, style=style, listing_t=t0, now=now, values=values))
-        if self.history is not None:
-            self.history_box.update(history_table(self.history, style=style, source="from the daemon"))
-        else:
-            seen = history_from_events(self.store.events)
-            self.history_box.update(history_table(seen, style=style, source="the failure events this console saw"))
+        history, source = (
+            (self.history, "from the daemon") if self.history is not None else (history_from_events(self.store.events), FALLBACK_SOURCE)
+        )
+        key = (style, source, len(history), str(history[-1]) if history else "")
+        if key != self._history_shown:  # the history changes seldom: no repaint at every tick
+            self._history_shown = key
+            self.history_box.update(history_table(history, style=style, source=source))
         self._show_states()
 
     def _show_states(self) -> None:
