@@ -199,7 +199,7 @@ def arm_summary(e: Mapping[str, Any], *, listing_t: float | None, now: float | N
 
 def active_times(e: Mapping[str, Any], *, listing_t: float | None, now: float | None) -> tuple[str, str]:
     """(since, ends) of an active failure: ``t = 26.1 s`` and ``in 87.1 s, at t = 132.0 s``
-    (``ends_at_t_s`` from the daemon, or the listing's ``t_s`` + ``ends_in_s``), ``—`` for none."""
+    (``ends_at_t_s`` from the daemon, or the listing's ``t_s`` + ``ends_in_s``), or ``until cleared``."""
     since = finite(e.get("since_s"))
     if "ends_at_t_s" in e:
         ends_at = finite(e.get("ends_at_t_s"))
@@ -208,7 +208,7 @@ def active_times(e: Mapping[str, Any], *, listing_t: float | None, now: float | 
         ends_at = listing_t + ends_in if ends_in is not None and listing_t is not None else None
     ref = now if now is not None else listing_t
     if ends_at is None:
-        ends = "—"
+        ends = "until cleared"
     elif ref is None:
         ends = f"at {t_text(ends_at)}"
     else:

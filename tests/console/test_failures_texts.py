@@ -103,7 +103,7 @@ def test_an_active_failure_says_since_when_and_when_it_ends() -> None:
     assert active_times(e, listing_t=26.1, now=44.9) == ("t = 26.1 s", "in 87.1 s, at t = 132.0 s")
     older = {"since_s": 26.1, "ends_in_s": 105.9}
     assert active_times(older, listing_t=26.1, now=44.9) == ("t = 26.1 s", "in 87.1 s, at t = 132.0 s")
-    assert active_times({"since_s": 26.1}, listing_t=26.1, now=44.9) == ("t = 26.1 s", "—")
+    assert active_times({"since_s": 26.1}, listing_t=26.1, now=44.9) == ("t = 26.1 s", "until cleared")
 
 
 def test_the_replace_question_names_the_earlier_arm() -> None:
