@@ -301,7 +301,7 @@ def _describe_spec(spec: Spec) -> str:
 def _add(p: argparse.ArgumentParser, spec: Spec, *, optional: bool = False) -> None:
     p.set_defaults(ctl_spec=spec.name)
     for arg in spec.args:
-        if spec.keyvalue and not arg.positional:
+        if spec.keyvalue and not arg.positional and arg.kind != "bool":  # a flag is a flag, KEY=true too
             continue
         ws = ways(arg)
         if arg.positional:
@@ -323,7 +323,8 @@ def _add(p: argparse.ArgumentParser, spec: Spec, *, optional: bool = False) -> N
             for w in ws:
                 assert w.flag is not None
                 g.add_argument(
-                    w.flag, dest=w.dest, type=_type(arg), choices=arg.choices or None, nargs="+" if arg.kind == "numbers" else None,
+                    w.flag, dest=w.dest, type=_type(arg), choices=arg.choices or None,
+                    nargs="+" if arg.kind in ("numbers", "strings") else None,
                     metavar=w.metavar, help=_escape(describe(w)), required=arg.required and g is p,
                 )  # fmt: skip
             for c in choice_flags:
@@ -349,7 +350,7 @@ def _add_alternative(p: argparse.ArgumentParser, spec: Spec) -> None:
 def _values(a: argparse.Namespace, spec: Spec) -> dict[str, object]:
     out: dict[str, object] = {}
     for arg in spec.args:
-        if spec.keyvalue and not arg.positional:
+        if spec.keyvalue and not arg.positional and arg.kind != "bool":
             continue
         for w in ways(arg):
             v = getattr(a, w.dest, None)
@@ -382,12 +383,20 @@ def _keyvalues(spec: Spec, words: list[str]) -> dict[str, object]:
         w = known.get(key)
         if w is None:
             raise Usage(f"{spec.ctl[0]}: no parameter {key!r}; parameters: {', '.join(known)}")
+        if w.arg.kind == "bool":
+            if text.lower() not in _BOOLS:
+                raise Usage(f"{spec.ctl[0]}: {key} wants true or false, got {text!r}")
+            out[w.arg.name] = _BOOLS[text.lower()]
+            continue
         try:
             v = _scalar(w.arg, text)
         except ValueError:
             raise Usage(f"{spec.ctl[0]}: {key} wants a number, got {text!r}") from None
         out[w.arg.name] = v * w.si_per_unit if isinstance(v, float) else v
     return out
+
+
+_BOOLS = {"true": True, "yes": True, "1": True, "false": False, "no": False, "0": False}
 
 
 def request(a: argparse.Namespace, registry: Registry) -> tuple[str, dict[str, object]]:

@@ -36,12 +36,19 @@ class CsvRecorder:
             self._f = open(self.path, "w", newline="")
         self._f.write(",".join(self.names) + "\n")
 
-    def write(self, block: np.ndarray) -> None:
+    def write(self, block: np.ndarray, text: Sequence[str] | None = None) -> None:
+        """Write rows; ``text``: one more (last) column, one string per row, written as it is
+        (the caller keeps commas and line breaks out of it, so the file stays a plain CSV that
+        ``numpy.loadtxt`` reads with ``usecols``)."""
         if block.size == 0:
             return
-        np.savetxt(self._f, np.atleast_2d(block), delimiter=",", fmt="%.10g")
+        rows = np.atleast_2d(block)
+        if text is None:
+            np.savetxt(self._f, rows, delimiter=",", fmt="%.10g")
+        else:
+            self._f.write("".join(",".join(f"{x:.10g}" for x in r) + "," + t + "\n" for r, t in zip(rows.tolist(), text)))
         self._f.flush()
-        self.rows += block.shape[0] if block.ndim == 2 else 1
+        self.rows += rows.shape[0]
 
     def close(self) -> None:
         if not self._f.closed:

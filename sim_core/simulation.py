@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Collection, Sequence
 
 import numpy as np
 
@@ -49,6 +49,8 @@ from sim_core.failures.manager import FailureManager, control_derivatives
 from sim_core.scenario import CONTROLS, SHAPES, Integrator, Loading, Scenario, ScriptedInput
 
 DEFAULT_DT = 1.0 / 120.0
+RESET_KEEPS = ("loading", "weather", "failures")
+"""What a reset may keep (:meth:`Simulation.reset`)."""
 PILOT_INPUTS = ("stick_pitch", "stick_roll", "pedal")
 TRIM_SIGNALS = ("elevator_trim_rad", "aileron_trim_rad", "rudder_trim_rad")
 
@@ -76,10 +78,16 @@ class Snapshot:
     dt: float
     failures: dict[str, Any] = field(default_factory=dict)
     weather: Any = None
+    base_wind: np.ndarray | None = None
+    """The scenario's constant wind (zero once a weather command replaced it)."""
 
 
 class Simulation:
     """One aircraft flying a scenario."""
+
+    weather: WeatherState
+    _base_wind: np.ndarray
+    """(set by :meth:`reset`, which reads them when they are there: what a reset keeps)"""
 
     def __init__(
         self,
@@ -115,8 +123,26 @@ class Simulation:
         self.reset()
 
     # --- set-up --------------------------------------------------------------------------
-    def reset(self) -> None:
-        """Back to the scenario's initial condition (re-trimmed if it asks for a trim)."""
+    def reset(self, keep: Collection[str] = ()) -> None:
+        """Back to the scenario's initial condition (re-trimmed if it asks for a trim).
+
+        ``keep`` names what an instructor keeps across the reset (:data:`RESET_KEEPS`):
+        ``loading`` (payload, fuel and CG, applied as the ``loading`` command does, before the
+        initial condition so that its trim is at that loading), ``weather`` (the weather, the
+        storm cell, and a gust in progress, which starts again; before the trim too, so the
+        aircraft is trimmed in that wind) and ``failures`` (the active ones stay active, holding
+        what they held, for the rest of their duration; the armed ones are armed again as they
+        were given, their times counted on the new clock)."""
+        unknown = sorted(set(keep) - set(RESET_KEEPS))
+        if unknown:
+            raise SimError(f"reset cannot keep {', '.join(unknown)}; it keeps {', '.join(RESET_KEEPS)}")
+        first = not hasattr(self, "_x")
+        kept_loading = None if first or "loading" not in keep else self._kept_loading()
+        kept_weather = (
+            None if first or "weather" not in keep else (self.weather.spec, self._base_wind.copy(), self.weather.storm, self.weather.gust)
+        )
+        old_failures = None if first else self.failures
+        old_t = 0.0 if first else self.time_s
         p = self.profile
         ne = self.n_engines
         self._steps = 0
@@ -135,21 +161,37 @@ class Simulation:
         self._input_t0 = 0.0
         self._injected: list[ScriptedInput] = []
         self.last_trim: TrimResult | None = None
-        self.failures = FailureManager(self.failure_defs, self.n_engines)
+        self.failures = FailureManager(self.failure_defs, self.n_engines, first_uid=old_failures.next_uid if old_failures else 1)
         self._idle_effects = False
         env0 = self.scenario.environment
         self._base_wind = np.array(env0.wind_ned_mps, dtype=float)
         self.weather = WeatherState(self.scenario.weather or WeatherSpec(isa_dev_k=env0.isa_dev_k), self.profile.geometry.span_m)
+        if kept_weather is not None:
+            kept_spec, base_wind, storm, gust = kept_weather
+            self.weather.set_spec(kept_spec)
+            self._base_wind[:] = base_wind
+            self.weather.place_storm(storm)
+            self.weather.trigger_gust(gust)
         self._row = np.zeros(len(self.signal_names))
         self._apply_weather_constants()
         self._apply_loading(self.scenario.loading)
+        if kept_loading is not None:
+            self._apply_loading(kept_loading)
         self._initial_condition()
         if not self.failure_defs:
             self._failure_catalogue()
-        for spec in self._scenario_failures:
-            self._events.append(self.failures.arm(spec, 0.0)[1])
+        if old_failures is not None and "failures" in keep:
+            self._events += self.failures.carry_over(old_failures, old_t, 0.0)
+        else:
+            for spec in self._scenario_failures:
+                self._events += self.failures.arm(spec, 0.0, stack=True)[1]
         self._row = self.signal_vector()
         self._failure_step(0.0)
+
+    def _kept_loading(self) -> Loading:
+        """The loading now, as a :class:`Loading` that gives it again (payload, fuel and the CG)."""
+        now = self.current_loading()
+        return Loading(dict(now["payload_kg"]), dict(now["fuel_kg"]), self.cg_x_mac)
 
     def _apply_loading(self, loading: Loading) -> LoadingCheck:
         self._payload, self._fuel, self._cg_shift, self._massp = apply_loading(
@@ -353,15 +395,17 @@ class Simulation:
             for raw, where in self.scenario.failures
         ]
 
-    def fail(self, spec: FailureSpec | dict[str, Any]) -> int:
+    def fail(self, spec: FailureSpec | dict[str, Any], *, replace: bool = False) -> int:
         """Arm a failure (a :class:`FailureSpec` or its plain map, validated against this
-        aircraft's catalogue); one that starts now acts before the next step.  Returns its number."""
+        aircraft's catalogue); one that starts now acts before the next step.  A second arm on an
+        item with a pending one is refused unless ``replace``
+        (:meth:`~sim_core.failures.manager.FailureManager.arm`).  Returns its number."""
         if not isinstance(spec, FailureSpec):
             spec = failure_from_mapping(spec, self.failure_defs)
         if spec.trigger.kind == "now" and spec.id in self.failures.active:
             raise FailureError(f"{spec.id} already has an active {self.failures.active[spec.id].spec.mode}; clear it first")
-        uid, event = self.failures.arm(spec, self.time_s)
-        self._events.append(event)
+        uid, events = self.failures.arm(spec, self.time_s, replace=replace)
+        self._events += events
         self._idle_effects = False
         self._row = self.signal_vector()
         self._failure_step(0.0)
@@ -377,15 +421,11 @@ class Simulation:
         self._failure_step(0.0)
 
     def disarm_failure(self, uid: int) -> None:
-        a = self.failures.disarm(uid)
-        self._events.append(
-            {
-                "kind": "failure_disarmed",
-                "t_s": self.time_s,
-                "failure": {"id": a.spec.id, "mode": a.spec.mode},
-                "text": f"{a.spec.describe()} disarmed",
-            }
-        )
+        self._events.append(self.failures.disarm(uid, self.time_s))
+
+    def failure_listing(self) -> dict[str, list[dict[str, object]]]:
+        """Armed failures (fire times, crossings' distance to go) and active ones (surface positions held)."""
+        return self.failures.listing(self.time_s, self._row_dict(), self._surf)
 
     def log_event(self, kind: str, text: str) -> None:
         """Note an event of the simulation (weather changes, gusts) with the current sim time."""
@@ -624,7 +664,7 @@ class Simulation:
             cg_shift=self._cg_shift.copy(), massp=self._massp.copy(), env=self._env.copy(),
             trim_surf=self._trim_surf.copy(), lever=self._lever.copy(), pilot=self._pilot.copy(),
             input_t0=self._input_t0, injected=tuple(self._injected), attitude=self.attitude, dt=self.dt,
-            failures=self.failures.snapshot(), weather=self.weather.snapshot(),
+            failures=self.failures.snapshot(), weather=self.weather.snapshot(), base_wind=self._base_wind.copy(),
         )  # fmt: skip
 
     def restore(self, snap: Snapshot) -> None:
@@ -643,6 +683,8 @@ class Simulation:
         self._idle_effects = False
         if snap.weather is not None:
             self.weather.restore(snap.weather)
+        if snap.base_wind is not None:
+            self._base_wind[:] = snap.base_wind
         self._row = self.signal_vector()
         self._failure_step(0.0)
 

@@ -8,6 +8,7 @@ import logging
 import os
 import secrets
 import signal
+import socket
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -27,8 +28,10 @@ from ftelab.daemon.listen import is_ours, peer_uid, prepare_socket, write_token
 from ftelab.daemon.pacing import Pacer
 from ftelab.daemon.recorder import Recordings
 from ftelab.daemon.session import Session
+from ftelab.daemon.session_log import SessionLog, header
 from ftelab.daemon.snapshots import SnapshotStore
 from ftelab.daemon.sources import SourceStopped
+from ftelab.daemon.texts import SILENT, command_text
 from ftelab.daemon.watchdogs import LimitWatch, PacingWatch, Watched
 from sim_core.errors import SimError
 
@@ -73,7 +76,7 @@ class Daemon:
         self.events = EventLog(now_s=source.time_s, deliver=self._deliver_event)
         self.alarms = AlarmBoard(self.events, now_s=source.time_s, deliver=self._deliver_alarm)
         self._pacing_watch = PacingWatch(self.pacer, self.alarms)
-        self._limit_watch = LimitWatch(source, self.alarms, self.events) if isinstance(source, Watched) else None
+        self._limit_watch = LimitWatch(source, self.alarms) if isinstance(source, Watched) else None
         self.clock = Clock(self.pacer, self.alarms, wall_s=self._wall_s, advance=self._advance, publish=self._request_frames)
         self.pilot = Pilot(cap.CONTROLS.of(source))
         self.snapshots = SnapshotStore()
@@ -83,6 +86,8 @@ class Daemon:
             snapshots=self.snapshots, recording=self.recording, reports=self, stop=self.request_stop,
         )  # fmt: skip
         self.stopped_reason: str | None = None
+        self.session_log: SessionLog | None = None
+        """This session's test log (opened when the daemon starts serving)."""
         self.seq = 0
         self._stop = asyncio.Event()
         self._servers: list[asyncio.base_events.Server] = []
@@ -135,6 +140,8 @@ class Daemon:
             await self.listen()
         for sig in (signal.SIGTERM, signal.SIGINT):
             self._loop.add_signal_handler(sig, self.request_stop, f"signal {signal.Signals(sig).name}")
+        if self.session_log is None:
+            self.open_session_log()
         self.events.emit("lifecycle", f"daemon started ({self.source.kind} source, {self.describe_source()})")
         physics = asyncio.create_task(self._physics_loop())
         try:
@@ -149,6 +156,14 @@ class Daemon:
                 log.exception("the physics loop failed")
             await self._shutdown()
         return 0
+
+    def open_session_log(self) -> None:
+        """Start this session's test log in the recordings directory (a failure to create it is
+        logged and the daemon serves on without one: the log serves the FTE, the flying comes first)."""
+        try:
+            self.session_log = SessionLog(self.recording.record_dir, header(self.source, host=socket.gethostname(), version=__version__))
+        except OSError as exc:
+            log.error("cannot create the session log in %s: %s", self.recording.record_dir, exc)
 
     def request_stop(self, reason: str = "shutdown") -> None:
         self.stopped_reason = reason
@@ -167,6 +182,9 @@ class Daemon:
                 await asyncio.wait_for(peer.close(), 2.0)
             except Exception:  # noqa: BLE001 - stopping must finish whatever a peer does
                 log.exception("closing %s", type(peer).__name__)
+        if self.session_log is not None:
+            self.events.emit("lifecycle", f"daemon stopping ({reason})")
+            self.session_log.close()
         for s in list(self.sessions):
             s.close(f"daemon stopping ({reason})")
         await asyncio.sleep(0.05)
@@ -329,6 +347,8 @@ class Daemon:
                 s.send(event)
         if self.recording.active is not None:
             self.recording.active.event(event)
+        if self.session_log is not None:
+            self.session_log.event(event)
 
     def _deliver_alarm(self, alarm: Alarm) -> None:
         for s in self.sessions:
@@ -358,6 +378,7 @@ class Daemon:
             "t_s": self.source.time_s(),
             "wall_s": time.time(),
             "state": self.clock.state(),
+            "stop_reason": self.clock.halted(),
             "time_scale": self.clock.time_scale(),
             "source": self.source.kind,
             "pacing": self.pacer.summary(),
@@ -388,9 +409,10 @@ class Daemon:
             self._undo(name, saved)
             return wire.error_reply(command_id, wire.INTERNAL, f"internal error in {name}: {type(exc).__name__}: {exc}")
         if commands.REGISTRY[name].role == "instructor" and not args.get("preview"):  # a preview changes nothing
-            self.events.emit(
-                "command", f"{name}{_args_text(args)} applied ({session.label})", command=name, args=dict(args), client=session.label
-            )
+            if name not in SILENT:
+                self.events.emit(
+                    "command", f"{command_text(name, args, result)} ({session.label})", command=name, args=dict(args), client=session.label
+                )
             self.publish_source_events()
             self._request_frames()
         return wire.ok_reply(command_id, result)
@@ -435,13 +457,16 @@ class Daemon:
         loading, failures, weather = cap.LOADING.of(self.source), cap.FAILURES.of(self.source), cap.WEATHER.of(self.source)
         return {
             "state": self.clock.state(),
+            "stop_reason": self.clock.halted(),
             "t_s": self.source.time_s(),
             "time_scale": self.clock.time_scale(),
             "source": self.source.kind,
             "description": self.describe_source(),
+            "attitude": getattr(self.source, "attitude", None),
             "pacing": self.pacer.summary(),
             "pending_steps": self.clock.pending_steps,
             "recording": self.recording.summary(),
+            "session_log": str(self.session_log.path) if self.session_log is not None else None,
             "clients": [
                 {
                     "name": s.label,
@@ -471,12 +496,3 @@ def _producer(source: Source) -> Callable[[int], np.ndarray]:
         return source.advance
     live = source
     return lambda n: live.poll()
-
-
-def _args_text(args: Mapping[str, object], limit: int = 120) -> str:
-    """`` shape=doublet, amplitude=0.0349`` for an event message (numbers to 4 significant digits)."""
-    if not args:
-        return ""
-    parts = [f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in args.items()]
-    text = " " + ", ".join(parts)
-    return text if len(text) <= limit else text[: limit - 1] + "…"

@@ -119,8 +119,14 @@ class Seeking(Stepping, Protocol):
 
 @runtime_checkable
 class Resetting(StateSource, Protocol):
-    def reset(self) -> None:
-        """Back to the initial condition."""
+    def reset(self, keep: frozenset[str] = frozenset()) -> WireMap:
+        """Back to the initial condition, keeping the parts named in ``keep`` (``loading``,
+        ``weather``, ``failures``); returns ``kept`` and ``discarded`` (``{"what", "detail"}`` each)."""
+        ...
+
+    def reset_discards(self, keep: frozenset[str]) -> list[WireMap]:
+        """What a reset keeping ``keep`` would put back: the parts that differ from the initial
+        condition, ``{"what", "detail"}`` each (FTE units); changes nothing."""
         ...
 
 
@@ -187,9 +193,10 @@ class Manoeuvres(StateSource, Protocol):
 
 @runtime_checkable
 class Failures(StateSource, Protocol):
-    def fail(self, spec: Mapping[str, object]) -> WireMap:
+    def fail(self, spec: Mapping[str, object], *, replace: bool = False) -> WireMap:
         """Arm a failure given as the plain map of a scenario's ``[[failures]]`` entry; returns
-        its ``uid`` and the listing."""
+        its ``uid`` and the listing.  A second arm on an item with a pending one is refused
+        unless ``replace`` (then the first is disarmed)."""
         ...
 
     def clear_failure(self, failure_id: str | None) -> WireMap:

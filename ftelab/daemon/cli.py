@@ -27,6 +27,12 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     p.add_argument("--scenario", metavar="FILE.toml", help="scenario file")
     p.add_argument("--socket", metavar="PATH", help="socket path (default $XDG_RUNTIME_DIR/ftelab/daemon.sock, or $FTELAB_SOCKET)")
     p.add_argument("--dt", type=float, metavar="S", help="physics time step (default 1/120 s)")
+    p.add_argument(
+        "--attitude",
+        choices=("quaternion", "euler"),
+        default="quaternion",
+        help="attitude integrated as quaternions (default: flies through any attitude) or Euler angles (singular at +/-90 deg pitch)",
+    )
     p.add_argument("--frame-rate", type=float, default=30.0, metavar="HZ", help="default frame rate offered to clients (default 30)")
     p.add_argument("--time-scale", default="1", metavar="X", help="simulated seconds per wall second, or 'max' (default 1)")
     p.add_argument("--frozen", action="store_true", help="start frozen")
@@ -102,7 +108,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
     else:
         ensure_compiled(lambda msg: print(msg, file=sys.stderr, flush=True))
         scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-        source = EngineSource(args.profile, scenario, dt=args.dt)
+        source = EngineSource(args.profile, scenario, dt=args.dt, attitude=args.attitude)
         if args.visual:
             from ftelab.daemon.visual import VisualStream
 

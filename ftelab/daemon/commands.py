@@ -80,7 +80,16 @@ MAX_MASS_KG = 1.0e6
 """More than any aircraft's payload or fuel (kg; an A380 carries ~2.5e5 kg of fuel)."""
 TAS = Arg("tas_mps", "number", "true airspeed", lo=1.0, hi=1500.0, unit="m/s")
 ALT = Arg("alt_m", "number", "altitude (the US 1976 atmosphere spans -5..86 km)", lo=-400.0, hi=80000.0, unit="m")
-RESET = REGISTRY.command("reset", "back to the scenario's initial condition", needs=cap.RESET)
+RESET = REGISTRY.command(
+    "reset",
+    "back to the scenario's initial condition; the loading, weather and failures of now are discarded unless kept "
+    "(preview = true: only say what would be discarded)",
+    Arg("keep_loading", "bool", "keep the payload, fuel and CG (the initial trim is flown at that loading)"),
+    Arg("keep_weather", "bool", "keep the weather, the storm cell and a gust in progress (which starts again)"),
+    Arg("keep_failures", "bool", "keep the active failures active and the armed ones armed"),
+    Arg("preview", "bool", "change nothing: reply with what such a reset would discard"),
+    needs=cap.RESET,
+)
 TRIM = REGISTRY.command(
     "trim",
     "trim now (at the current airspeed, altitude, position and heading unless given)",
@@ -121,6 +130,14 @@ LOADING = REGISTRY.command(
     Arg("confirm", "bool", "apply even if outside the profile's limits"),
     Arg("preview", "bool", "only compute mass, CG and violations"),
     needs=cap.LOADING,
+)
+
+NOTE_MAX_CHARS = 500
+NOTE = REGISTRY.command(
+    "note",
+    "an FTE's note at the current sim time (an event of kind note: the session log and the recording's sidecar keep it)",
+    Arg("text", "string", f"the note (1..{NOTE_MAX_CHARS} printable characters)", required=True, positional=True, max_chars=NOTE_MAX_CHARS),
+    needs=cap.ANY_SOURCE,
 )
 
 # ---------------------------------------------------------------- controls
@@ -170,6 +187,9 @@ RECORD_START = REGISTRY.command(
         "a file name in the recordings directory (--record-dir): no '/' or '..', .csv added, never over a file (default <profile>-<time>)",
     ),
     Arg("rate_hz", "number", "rows per second (default: every physics step)", lo=0.01, hi=10000.0, unit="Hz"),
+    Arg("channels", "strings", "the signals to record, t_s first whether named or not (default: every signal)"),
+    Arg("fte_units", "bool", "add a column in FTE units beside each channel that has one (alt_msl_ft, cas_kt, theta_deg, vs_fpm, ...)"),
+    Arg("events", "bool", "add an event column holding the events of each row"),
     needs=cap.ANY_SOURCE,
     ctl=("record", "start"),
 )
@@ -203,6 +223,7 @@ FAIL = REGISTRY.command(
     Arg("seed", "integer", "random start: seed", lo=0, hi=2**31),
     Arg("until_s", "number", "end at this sim time", lo=0.0, hi=SIM_TIME_S, unit="s"),
     Arg("for_s", "number", "end this long after it starts", lo=0.0, hi=SIM_TIME_S, unit="s"),
+    Arg("replace", "bool", "disarm a pending arm of the same id first (else a second arm is refused)"),
     needs=cap.FAILURES,
     keyvalue=True,
 )

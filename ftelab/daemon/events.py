@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Mapping
+from typing import Any, cast
 
 from ftelab.daemon.capabilities import Severity, WireMap
 
@@ -75,7 +76,9 @@ class AlarmBoard:
         alarm = self._alarms.get(alarm_id)
         return None if alarm is None else str(alarm["message"])
 
-    def raise_alarm(self, alarm_id: str, severity: Severity, message: str) -> None:
+    def raise_alarm(self, alarm_id: str, severity: Severity, message: str, *, kind: str = "alarm", **data: object) -> None:
+        """Raise (or re-word) an alarm; its one event is of ``kind`` (``limit`` for an operating
+        limit), with ``data``: one alarm is one event, never an alarm event and a second one."""
         alarm: Alarm = {
             "type": "alarm",
             "id": alarm_id,
@@ -87,7 +90,7 @@ class AlarmBoard:
         }
         self._alarms[alarm_id] = alarm
         self._deliver(alarm)
-        self._events.emit("alarm", f"alarm {alarm_id}: {message}", alarm=alarm_id, severity=severity)
+        self._events.emit(kind, f"alarm {alarm_id}: {message}", alarm=alarm_id, severity=severity, **cast("dict[str, Any]", data))
 
     def clear_alarm(self, alarm_id: str) -> None:
         alarm = self._alarms.pop(alarm_id, None)

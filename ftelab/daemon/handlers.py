@@ -100,9 +100,12 @@ def _jumped(d: Jump[StateSource]) -> None:
 
 @on_desk(c.RESET)
 def reset(d: Jump[Resetting], a: Args) -> WireMap:
-    d.source.reset()
+    keep = frozenset(p for p in ("loading", "weather", "failures") if a.flag(f"keep_{p}"))
+    if a.flag("preview"):
+        return {"discards": d.source.reset_discards(keep)}
+    outcome = d.source.reset(keep)
     _jumped(d)
-    return {"t_s": d.source.time_s()}
+    return {"t_s": d.source.time_s(), **outcome}
 
 
 def _trim(d: Jump[Trimming], target: TrimTarget) -> WireMap:
@@ -152,7 +155,15 @@ def snapshot_recall(d: SnapshotJump, a: Args) -> WireMap:
     d.pilot.restore(saved.controls)
     d.pilot.apply()
     d.clock.jumped()
-    return {"name": a.string("name"), "t_s": d.source.time_s()}
+    return {"name": a.string("name"), "t_s": d.source.time_s(), "not_restored": list(NOT_IN_SNAPSHOTS)}
+
+
+NOT_IN_SNAPSHOTS: tuple[str, ...] = ()
+"""What a snapshot does not hold (``snapshot_recall``'s ``not_restored``).  It holds the whole
+state: the rigid body, the surfaces and engines, the loading, the weather (its spec, the storm
+cell, a gust in progress and the turbulence filters' state), the failures (armed and active,
+with what they hold), the trim, the scripted inputs and the pilot's command inputs; what is
+not put back is the session's own record (the events, the failure history, the recording)."""
 
 
 @on_desk(c.SNAPSHOT_LIST)
@@ -181,11 +192,26 @@ def loading(d: LoadingDesk, a: Args) -> WireMap:
         raise CommandError(wire.OUT_OF_LIMITS, "; ".join(violations) + " (send confirm = true to apply it anyway)")
     d.source.set_loading(payload_kg=payload, fuel_kg=fuel, cg_x_mac=cg)
     if violations:
-        d.alarms.raise_alarm("loading_limits", "warning", "; ".join(violations))
-        d.events.emit("limit", "loading outside the profile's limits: " + "; ".join(violations), violations=violations)
+        d.alarms.raise_alarm(
+            "loading_limits",
+            "warning",
+            "loading outside the profile's limits: " + "; ".join(violations),
+            kind="limit",
+            violations=violations,
+        )
     else:
         d.alarms.clear_alarm("loading_limits")
     return {**result, "applied": True}
+
+
+@on_desk(c.NOTE)
+def note(d: WithEvents, a: Args) -> WireMap:
+    text = a.string("text").strip()
+    bad = sorted({ch for ch in text if not ch.isprintable()})
+    if bad:
+        raise CommandError(wire.BAD_ARGS, f"note: text holds characters that do not print ({', '.join(repr(ch) for ch in bad[:5])})")
+    ev = d.events.emit("note", text)
+    return {"t_s": ev["t_s"]}
 
 
 # ---------------------------------------------------------------- controls
@@ -229,7 +255,9 @@ def manoeuvre(src: Manoeuvres, a: Args) -> WireMap:
 # ---------------------------------------------------------------- recording and replay
 @on_desk(c.RECORD_START)
 def record_start(d: WithRecording, a: Args) -> WireMap:
-    return d.recording.start(a.get_string("path"), a.get_number("rate_hz"))
+    return d.recording.start(
+        a.get_string("path"), a.get_number("rate_hz"), channels=a.names("channels"), fte_units=a.flag("fte_units"), events=a.flag("events")
+    )
 
 
 @on_desk(c.RECORD_STOP)

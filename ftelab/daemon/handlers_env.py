@@ -34,8 +34,17 @@ from sim_core.errors import SimError
 # ---------------------------------------------------------------- failures
 @on_source(c.FAIL)
 def fail(src: Failures, a: Args) -> WireMap:
+    spec = {k: v for k, v in a.given().items() if k != "replace"}
     with refusing(wire.BAD_ARGS):
-        return src.fail(a.given())
+        listing = src.fail(spec, replace=a.flag("replace"))
+    uid = listing["uid"]
+    armed = listing.get("armed")
+    entry = next((e for e in armed if isinstance(e, dict) and e.get("uid") == uid), None) if isinstance(armed, list) else None
+    if entry is None:  # it fired at once: it is active
+        active = listing.get("active")
+        entry = next((e for e in active if isinstance(e, dict) and e.get("uid") == uid), None) if isinstance(active, list) else None
+        return {**listing, "fires_at_t_s": entry.get("since_s") if entry else src.time_s()}
+    return {**listing, "fires_at_t_s": entry.get("fires_at_t_s")}
 
 
 @on_source(c.FAILURE_CLEAR)

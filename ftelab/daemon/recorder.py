@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import errno
 import os
+import socket
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -24,16 +26,78 @@ from ftelab.daemon.capabilities import StateSource, WireMap
 from ftelab.daemon.events import Event, EventLog
 from ftelab.daemon.schema import CommandError
 from ftelab.recording import CsvRecorder, write_sidecar
+from sim_core.fte_units import FteUnit, fte_unit
 
 WRITE_PERIOD_S = 0.25
 
 
+@dataclass(frozen=True)
+class Columns:
+    """What a recording's rows hold: some of the source's signals (by index), optionally each
+    again in FTE units (appended after the SI columns), optionally an ``event`` column last."""
+
+    names: tuple[str, ...]
+    """The SI channels, ``t_s`` first."""
+    index: np.ndarray
+    fte: tuple[FteUnit, ...] = ()
+    fte_index: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    events: bool = False
+
+    @classmethod
+    def choose(cls, signals: tuple[str, ...], channels: list[str] | None, *, fte_units: bool, events: bool) -> Columns:
+        """The columns for ``channels`` of ``signals`` (every one when ``None``); an unknown
+        channel is refused naming it."""
+        if channels is not None:
+            unknown = [c for c in channels if c not in signals]
+            if unknown:
+                raise CommandError(wire.BAD_ARGS, f"record_start: no signal {', '.join(map(repr, unknown))}; signals: {', '.join(signals)}")
+        chosen = list(signals) if channels is None else ["t_s", *dict.fromkeys(c for c in channels if c != "t_s")]
+        pos = {n: i for i, n in enumerate(signals)}
+        units: list[FteUnit] = []
+        if fte_units:
+            for n in chosen:
+                try:
+                    u = fte_unit(n)
+                except KeyError:  # a replayed recording's own column: no FTE unit known
+                    continue
+                if u.changed:
+                    units.append(u)
+        return cls(
+            names=tuple(chosen), index=np.array([pos[n] for n in chosen], dtype=int), fte=tuple(units),
+            fte_index=np.array([pos[u.signal] for u in units], dtype=int), events=events,
+        )  # fmt: skip
+
+    @property
+    def header(self) -> list[str]:
+        return [*self.names, *(u.name for u in self.fte), *(["event"] if self.events else [])]
+
+    def units(self, si_units: dict[str, str]) -> dict[str, str]:
+        """The unit of every column (the sidecar's ``columns``)."""
+        out = {n: si_units.get(n, "") for n in self.names}
+        out.update({u.name: u.unit for u in self.fte})
+        if self.events:
+            out["event"] = "text"
+        return out
+
+    def rows(self, full: np.ndarray) -> np.ndarray:
+        """The recorded columns (numbers only) of full signal rows."""
+        si = full[:, self.index]
+        if not self.fte:
+            return si
+        factor = np.array([u.factor for u in self.fte])
+        offset = np.array([u.offset for u in self.fte])
+        return np.hstack([si, full[:, self.fte_index] * factor + offset])
+
+
 class DaemonRecorder:
-    def __init__(self, path: Path, names: tuple[str, ...], *, every: int, meta: WireMap) -> None:
+    def __init__(self, path: Path, columns: Columns, *, every: int, meta: WireMap) -> None:
         """Creates ``path`` exclusively (never over an existing file, never through a symlink)."""
         self.path = Path(path)
         self.every = max(1, every)
-        self._csv = CsvRecorder(self.path, names, exclusive=True)
+        self.columns = columns
+        self._csv = CsvRecorder(self.path, columns.header, exclusive=True)
+        self._pending: list[Event] = []
+        """Events not yet in the event column (they go into the first row at or after their time)."""
         self._buffer: list[np.ndarray] = []
         self._count = 0
         self._last_write = time.monotonic()
@@ -62,7 +126,7 @@ class DaemonRecorder:
         first = (-self._count) % self.every
         self._count += n
         if first < n:
-            self._buffer.append(rows[first :: self.every].copy())
+            self._buffer.append(self.columns.rows(rows[first :: self.every]))
 
     def maybe_write(self, now: float | None = None) -> None:
         now = time.monotonic() if now is None else now
@@ -71,12 +135,26 @@ class DaemonRecorder:
 
     def write(self) -> None:
         if self._buffer:
-            self._csv.write(np.vstack(self._buffer))
+            block = np.vstack(self._buffer)
+            self._csv.write(block, self._event_texts(block[:, 0]) if self.columns.events else None)
             self._buffer.clear()
         self._last_write = time.monotonic()
 
+    def _event_texts(self, times: np.ndarray) -> list[str]:
+        """The event column of rows at ``times``: each pending event in the first row at or after
+        its time (an event whose rows were written already goes into the next one)."""
+        out: list[str] = []
+        for t in times.tolist():
+            due = [e for e in self._pending if float(e["t_s"]) <= t + 1e-9]  # type: ignore[arg-type]
+            if due:
+                self._pending = [e for e in self._pending if e not in due]
+            out.append(" | ".join(f"{e['kind']}: {e['message']}" for e in due).replace(",", ";").replace("\n", " ").replace("\r", " "))
+        return out
+
     def event(self, event: Event) -> None:
         self._events.append(event)
+        if self.columns.events:
+            self._pending.append(event)
         self._sidecar()
 
     def close(self, **final: object) -> WireMap:
@@ -86,7 +164,12 @@ class DaemonRecorder:
         self.meta["status"] = "complete"
         self.meta["rows"] = self._csv.rows
         self._sidecar()
-        return {"path": str(self.path), "rows": self._csv.rows, "sidecar": str(self.path.with_suffix(".json"))}
+        return {
+            "path": str(self.path),
+            "rows": self._csv.rows,
+            "sidecar": str(self.path.with_suffix(".json")),
+            "host": socket.gethostname(),
+        }
 
     def _sidecar(self) -> None:
         write_sidecar(self.path, self.meta)
@@ -116,19 +199,28 @@ class Recordings:
     def __init__(self, source: StateSource, events: EventLog, *, record_dir: Path) -> None:
         self._source = source
         self._events = events
-        self.record_dir = record_dir
+        self.record_dir = Path(os.path.abspath(record_dir))
+        """Absolute: the notices name the file wherever the reader's working directory is."""
         self.active: DaemonRecorder | None = None
 
     def summary(self) -> WireMap:
         """The frames' and the status's ``recording``: active, path, rows."""
         rec = self.active
-        return {"active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0}
+        return {
+            "active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0,
+            "host": socket.gethostname() if rec else None,
+        }  # fmt: skip
 
-    def start(self, name: str | None, rate_hz: float | None) -> WireMap:
-        """Record to ``name`` in the recordings directory (default ``<profile>-<time>.csv``)."""
+    def start(
+        self, name: str | None, rate_hz: float | None, *, channels: list[str] | None = None, fte_units: bool = False, events: bool = False
+    ) -> WireMap:
+        """Record to ``name`` in the recordings directory (default ``<profile>-<time>.csv``):
+        ``channels`` (default every signal), each again in FTE units with ``fte_units``, and an
+        ``event`` column with ``events``."""
         src = self._source
         if self.active is not None:
             raise CommandError(wire.UNAVAILABLE, f"already recording to {self.active.path}")
+        columns = Columns.choose(src.signal_names, channels, fte_units=fte_units, events=events)
         every = 1 if not rate_hz else max(1, round(1.0 / (rate_hz * src.dt)))
         description = src.describe()
         if name is None:
@@ -145,9 +237,11 @@ class Recordings:
             "dt_s": src.dt,
             "rate_hz": 1.0 / (every * src.dt),
             "t_start_s": src.time_s(),
+            "host": socket.gethostname(),
+            "columns": columns.units(_si_units(description)),
         }
         try:
-            self.active = DaemonRecorder(path, src.signal_names, every=every, meta=meta)
+            self.active = DaemonRecorder(path, columns, every=every, meta=meta)
         except OSError as exc:
             reason = (
                 "it is a symlink" if exc.errno == errno.ELOOP or path.is_symlink()
@@ -156,13 +250,25 @@ class Recordings:
             )  # fmt: skip
             raise CommandError(wire.BAD_ARGS, f"record_start: cannot record to {path}: {reason}") from None
         self.active.add(src.current()[None, :])
-        self._events.emit("recording", f"recording started: {path}", path=str(path))
-        return {"path": str(path), "rate_hz": 1.0 / (every * src.dt)}
+        host = socket.gethostname()
+        rate = 1.0 / (every * src.dt)
+        self._events.emit(
+            "recording", f"recording started: {host}:{path} ({rate:g} Hz, {len(columns.names)} channels)", path=str(path), host=host
+        )
+        return {"path": str(path), "host": host, "rate_hz": rate, "channels": list(columns.names), "columns": columns.header}
 
     def stop(self) -> WireMap:
         rec = self.active
         if rec is None:
             raise CommandError(wire.UNAVAILABLE, "not recording")
-        self._events.emit("recording", f"recording stopped: {rec.path}", path=str(rec.path))
+        self._events.emit("recording", f"recording stopped: {socket.gethostname()}:{rec.path} ({rec.rows} rows)", path=str(rec.path))
         self.active = None
         return rec.close(t_end_s=self._source.time_s())
+
+
+def _si_units(description: WireMap) -> dict[str, str]:
+    """The SI unit of each signal, from the catalogue's ``signals``."""
+    signals = description.get("signals")
+    if not isinstance(signals, list):
+        return {}
+    return {str(s["name"]): str(s.get("unit", "")) for s in signals if isinstance(s, dict) and "name" in s}

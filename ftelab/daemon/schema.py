@@ -20,13 +20,15 @@ from typing import Generic, Literal
 from ftelab import wire
 from ftelab.daemon.capabilities import ANY_SOURCE, Capability, S_co, StateSource, WireMap
 
-Kind = Literal["number", "integer", "string", "bool", "mass_map", "numbers", "map"]
+Kind = Literal["number", "integer", "string", "bool", "mass_map", "numbers", "map", "strings"]
 Role = Literal["observer", "instructor"]
-Value = float | int | str | bool | dict[str, float] | list[float] | dict[str, object]
+Value = float | int | str | bool | dict[str, float] | list[float] | dict[str, object] | list[str]
 """A validated argument's value (the Python type of each kind)."""
 
 MAX_STRING = 200
 MAX_NUMBERS = 16
+MAX_STRINGS = 512
+"""The most names a ``strings`` argument takes (a recording's channels: every signal of the widest aircraft)."""
 
 
 def number_text(x: float) -> str:
@@ -65,6 +67,8 @@ class Arg:
     ctl_default: float | None = None
     """What ``ftelab ctl`` sends when the option is not given (a terminal's screenful of events
     rather than the daemon's own default)."""
+    max_chars: int = MAX_STRING
+    """The longest a string may be (a note is longer than a name)."""
 
     def describe(self) -> WireMap:
         d: WireMap = {"name": self.name, "kind": self.kind, "help": self.help, "required": self.required}
@@ -78,6 +82,8 @@ class Arg:
             d["choices"] = list(self.choices)
         if self.default is not None:
             d["default"] = self.default
+        if self.max_chars != MAX_STRING:
+            d["max_chars"] = self.max_chars
         return d
 
 
@@ -151,6 +157,7 @@ class Args:
         self._masses: dict[str, dict[str, float]] = {}
         self._lists: dict[str, list[float]] = {}
         self._maps: dict[str, dict[str, object]] = {}
+        self._names: dict[str, list[str]] = {}
 
     def __contains__(self, name: str) -> bool:
         return name in self._given
@@ -210,6 +217,11 @@ class Args:
         self._spec.arg(name)
         return self._lists.get(name)
 
+    def names(self, name: str) -> list[str] | None:
+        """A ``strings`` argument (``None`` when not given)."""
+        self._spec.arg(name)
+        return self._names.get(name)
+
     def mapping(self, name: str) -> dict[str, object]:
         return self._maps[name]
 
@@ -225,8 +237,8 @@ class Args:
             _number(label, v, a)
             value = self._integers[a.name] = v
         elif a.kind == "string":
-            if not isinstance(v, str) or not v.strip() or len(v) > MAX_STRING:
-                raise CommandError(wire.BAD_ARGS, f"{label} must be a non-empty string of at most {MAX_STRING} characters")
+            if not isinstance(v, str) or not v.strip() or len(v) > a.max_chars:
+                raise CommandError(wire.BAD_ARGS, f"{label} must be a non-empty string of at most {a.max_chars} characters")
             if a.choices and v not in a.choices:
                 raise CommandError(wire.BAD_ARGS, f"{label} must be one of {', '.join(a.choices)}, got {v!r}")
             value = self._strings[a.name] = v
@@ -239,6 +251,15 @@ class Args:
                 raise CommandError(wire.BAD_ARGS, f"{label} must be a map of name -> kg")
             kg = a if a.lo is not None else replace(a, lo=0.0)  # a mass is never negative
             value = self._masses[a.name] = {k: _number(f"{label}.{k}", x, kg) for k, x in v.items()}
+        elif a.kind == "strings":
+            if (
+                not isinstance(v, list)
+                or not v
+                or len(v) > MAX_STRINGS
+                or not all(isinstance(x, str) and x and len(x) <= MAX_STRING for x in v)
+            ):
+                raise CommandError(wire.BAD_ARGS, f"{label} must be a list of 1..{MAX_STRINGS} non-empty names")
+            value = self._names[a.name] = list(v)
         elif a.kind == "map":
             if not isinstance(v, dict) or not _string_keyed(v):
                 raise CommandError(wire.BAD_ARGS, f"{label} must be a map (name -> value) whose maps all have string keys")

@@ -18,8 +18,10 @@ import numpy as np
 
 from ftelab.daemon import capabilities as cap
 from ftelab.daemon.capabilities import OperatingLimits, PilotInputs, SourceEvent, WireMap
+from ftelab.daemon.keeping import PARTS, Standing, discards
 from sim_core.aircraft.loading import LoadingCheck
 from sim_core.analysis.trim import TrimResult, TrimTarget
+from sim_core.dynamics.state import AttitudeMode
 from sim_core.environment.gust import CosineGust
 from sim_core.environment.microburst import Microburst
 from sim_core.environment.weather import WeatherSpec, weather_to_mapping
@@ -27,6 +29,7 @@ from sim_core.environment.weather import catalogue as weather_catalogue
 from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import DivergenceError, SimError
 from sim_core.failures.catalogue import CROSSING_SIGNALS, TRIGGER_KEYS, catalogue_entries
+from sim_core.failures.history import FailureHistory
 from sim_core.scenario import Scenario, ScriptedInput
 from sim_core.signals import signal_table
 from sim_core.simulation import Simulation, Snapshot
@@ -55,12 +58,22 @@ class EngineSource(
     kind = "engine"
     reasons: Mapping[str, str] = {}
 
-    def __init__(self, profile: str, scenario: Scenario, *, dt: float | None = None) -> None:
-        self.sim = Simulation(profile, scenario, dt=dt)
+    def __init__(self, profile: str, scenario: Scenario, *, dt: float | None = None, attitude: AttitudeMode = "quaternion") -> None:
+        """``attitude``: quaternions by default, so that the daemon flies through any attitude
+        (an FTE studies departures; the Euler angles are singular at +/-90 deg of pitch)."""
+        self.sim = Simulation(profile, scenario, dt=dt, attitude=attitude)
         self.dt = self.sim.dt
         self.signal_names = self.sim.signal_names
         self.n_engines = self.sim.n_engines
         self._row = self.sim.signal_vector()
+        self.initial = Standing.of(self.sim)
+        """The scenario's initial loading, weather and failures (what a reset puts back)."""
+        self.history = FailureHistory()
+
+    @property
+    def attitude(self) -> str:
+        """``quaternion`` or ``euler``: how the attitude is integrated (``status``)."""
+        return self.sim.attitude
 
     # --- stepping -------------------------------------------------------------------------
     def advance(self, n: int) -> np.ndarray:
@@ -84,9 +97,29 @@ class EngineSource(
         return self.sim.time_s
 
     # --- operations ------------------------------------------------------------------------
-    def reset(self) -> None:
-        self.sim.reset()
+    def reset(self, keep: frozenset[str] = frozenset()) -> WireMap:
+        """Back to the initial condition, keeping ``keep`` (of loading, weather, failures);
+        returns what was kept and what was discarded (``{"what", "detail"}`` each)."""
+        now = Standing.of(self.sim)
+        discarded = self.reset_discards(keep)
+        t_s, fm = self.sim.time_s, self.sim.failures
+        dropped = [(a.uid, a.spec, "armed") for a in fm.armed] + [(f.uid, f.spec, "active") for f in fm.active.values()]
+        self.sim.reset(keep)
         self.refresh()
+        if "failures" not in keep:
+            for uid, spec, state in dropped:
+                gone = {
+                    "t_s": t_s,
+                    "uid": uid,
+                    "failure": {"id": spec.id, "mode": spec.mode},
+                    "text": f"{spec.describe()} ({state}) discarded by a reset",
+                }
+                self.history.add(gone, "reset")
+        kept = [{"what": p, "detail": now.text(p)} for p in PARTS if p in keep]
+        return {"kept": kept, "discarded": discarded}
+
+    def reset_discards(self, keep: frozenset[str]) -> list[WireMap]:
+        return discards(keep, Standing.of(self.sim), self.initial)
 
     def trim(self, target: TrimTarget) -> TrimResult:
         snap = self.sim.snapshot()
@@ -148,9 +181,9 @@ class EngineSource(
         return self.sim.inject_input(control, shape, amplitude, width_s=width_s, delay_s=delay_s)
 
     # --- failures and weather ----------------------------------------------------------------
-    def fail(self, spec: Mapping[str, object]) -> WireMap:
+    def fail(self, spec: Mapping[str, object], *, replace: bool = False) -> WireMap:
         """Arm a failure given as a plain map (:func:`sim_core.failures.catalogue.failure_from_mapping`)."""
-        uid = self.sim.fail(dict(spec))
+        uid = self.sim.fail(dict(spec), replace=replace)
         self.refresh()
         return {"uid": uid, **self.failure_listing()}
 
@@ -168,7 +201,7 @@ class EngineSource(
 
     def failure_listing(self) -> WireMap:
         """Armed and active failures, and the sim time their countdowns refer to."""
-        return {"t_s": self.sim.time_s, **self.sim.failures.listing(self.sim.time_s)}
+        return {"t_s": self.sim.time_s, **self.sim.failure_listing(), "history": self.history.entries()}
 
     def active_failures(self) -> list[str]:
         return sorted(self.sim.failures.active)
@@ -218,7 +251,9 @@ class EngineSource(
             )
 
     def pop_events(self) -> Sequence[SourceEvent]:
-        return self.sim.pop_events()
+        events = self.sim.pop_events()
+        self.history.record(events)
+        return events
 
     def limits(self) -> OperatingLimits:
         """Operating limits to watch: Vne (CAS), Mmo, stall angle of attack."""
@@ -286,7 +321,9 @@ class ReplaySource(cap.Seeking):
         try:
             with open(path) as f:
                 header = f.readline().strip().split(",")
-            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+            if header[-1:] == ["event"]:  # a recording's text column of events: not a signal
+                header = header[:-1]
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=range(len(header)))
         except (OSError, ValueError) as exc:
             raise SimError(f"{path}: cannot read the recording: {exc}") from None
         if not header or header[0] != "t_s" or data.shape[0] < 2 or data.shape[1] != len(header):

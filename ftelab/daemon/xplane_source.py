@@ -254,14 +254,14 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
                 out[fid] = FailureDef(fid, system, fid, modes, index=int(fid.split(".")[1]) - 1 if fid.startswith("engine.") else -1)
         return out
 
-    def fail(self, spec: Mapping[str, object]) -> WireMap:
+    def fail(self, spec: Mapping[str, object], *, replace: bool = False) -> WireMap:
         parsed = failure_from_mapping(dict(spec), self._failure_defs)
         try:
             self._catalogue.failure_writes(parsed.id, parsed.mode, parsed.params)  # refuse now what X-Plane cannot do
         except XPlaneError as exc:
             raise FailureError(str(exc)) from None
-        uid, event = self.failures.arm(parsed, self.time_s())
-        self._events.append(event)
+        uid, events = self.failures.arm(parsed, self.time_s(), replace=replace)
+        self._events += events
         for e in self.failures.update(
             self.time_s(), dict(zip(self.signal_names, self._row.tolist())), np.zeros(4), np.zeros(max(self.n_engines, 1))
         ):
@@ -307,11 +307,11 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         return self.failure_listing()
 
     def disarm_failure(self, uid: int) -> WireMap:
-        self.failures.disarm(uid)
+        self._events.append(self.failures.disarm(uid, self.time_s()))
         return self.failure_listing()
 
     def failure_listing(self) -> WireMap:
-        return {"t_s": self.time_s(), **self.failures.listing(self.time_s())}
+        return {"t_s": self.time_s(), **self.failures.listing(self.time_s(), dict(zip(self.signal_names, self._row.tolist())))}
 
     def active_failures(self) -> list[str]:
         return sorted(self.failures.active)

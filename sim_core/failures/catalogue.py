@@ -38,7 +38,9 @@ import numpy as np
 
 from sim_core.aircraft.model import SURFACES
 from sim_core.errors import FailureError, SimError
+from sim_core.fte_units import fte_text, label
 from sim_core.tomlread import Reader
+from sim_core.units import DEG_PER_RAD
 
 if TYPE_CHECKING:
     from sim_core.aircraft.profile import Profile
@@ -246,7 +248,8 @@ class Trigger:
         elif k == "after":
             start = f"after {self.after_s:g} s"
         elif k == "crossing":
-            start = f"when {self.signal} {'rises above' if self.sense == 'rising' else 'falls below'} {self.value:g}"
+            signal, value = str(self.signal), float(self.value if self.value is not None else 0.0)
+            start = f"when {label(signal)} {'rises above' if self.sense == 'rising' else 'falls below'} {fte_text(signal, value)}"
         elif k == "random":
             start = f"at random (MTBF {self.mtbf_s:g} s" + (f", seed {self.seed})" if self.seed is not None else ")")
         else:
@@ -268,8 +271,24 @@ class FailureSpec:
     trigger: Trigger = field(default_factory=Trigger)
 
     def describe(self) -> str:
-        p = ", ".join(f"{k}={v:g}" for k, v in sorted(self.params.items()))
+        """``elevator jam (at 2.9 deg)``, ``engine.1 power_loss (50 %)``: in FTE units, for people."""
+        p = ", ".join(_param_text(k, v) for k, v in sorted(self.params.items()))
         return f"{self.id} {self.mode}" + (f" ({p})" if p else "")
+
+
+def _param_text(name: str, value: float) -> str:
+    """A mode parameter as an FTE reads it (the parameters are SI: rad, rad/s, %, a fraction)."""
+    if name == "position_rad":
+        return f"at {value * DEG_PER_RAD:.1f} deg"
+    if name == "rate_radps":
+        return f"{value * DEG_PER_RAD:+.2f} deg/s"
+    if name == "percent":
+        return f"{value:g} %"
+    if name == "direction":
+        return "to the positive limit" if value > 0 else "to the negative limit"
+    if name == "position":
+        return f"lever at {value:.2f}"
+    return f"{name}={value:g}"
 
 
 TRIGGER_KEYS = ("at_s", "after_s", "signal", "value", "sense", "mtbf_s", "seed", "until_s", "for_s")

@@ -20,8 +20,10 @@ import numpy as np
 
 from sim_core.environment.atmosphere import cas_from_impact_pressure, impact_pressure
 from sim_core.errors import FailureError
-from sim_core.failures.catalogue import FailureDef, FailureMapping, FailureSpec, empty_overrides, failure_to_mapping
+from sim_core.failures.catalogue import FailureDef, FailureSpec, empty_overrides, failure_to_mapping
 
+ListingEntry = dict[str, object]
+"""An armed or active failure as :meth:`FailureManager.listing` gives it (plain values, SI)."""
 FailureEvent = dict[str, object]
 """An event of a failure (``kind``, ``t_s``, ``failure`` as :func:`failure_to_mapping` writes it, ``text``):
 a plain map, for the executive's event list and the wire."""
@@ -58,20 +60,53 @@ def _signal(row: dict[str, float], name: str) -> float:
 class FailureManager:
     """Armed and active failures of one aircraft, and their events."""
 
-    def __init__(self, known: dict[str, FailureDef], n_engines: int) -> None:
+    def __init__(self, known: dict[str, FailureDef], n_engines: int, *, first_uid: int = 1) -> None:
+        """``first_uid``: the number of the first failure armed (a reset goes on numbering
+        where the manager it replaces stopped, so a number names one failure for the session)."""
         self.known = known
         self.n_engines = n_engines
         self.armed: list[Armed] = []
         self.active: dict[str, Active] = {}
-        self._next_uid = 1
+        self._next_uid = first_uid
+
+    @property
+    def next_uid(self) -> int:
+        return self._next_uid
+
+    def carry_over(self, old: FailureManager, old_t_s: float, t_s: float) -> list[FailureEvent]:
+        """Take over the failures of ``old`` (a reset that keeps them, the clock going from
+        ``old_t_s`` to ``t_s``): each active one stays active, holding what it held, for the rest
+        of its duration; each armed one is armed again as it was given (an ``after_s`` counts
+        from now, an ``at_s`` is a time of the new clock).  Returns the arming events."""
+        events: list[FailureEvent] = []
+        for fid, act in old.active.items():
+            ends = None if act.ends_s is None else t_s + max(0.0, act.ends_s - old_t_s)
+            self.active[fid] = Active(act.uid, act.spec, t_s, ends, dict(act.held))
+            events.append(self._event("failure_active", act.spec, t_s, f"{act.spec.describe()} kept active across the reset", act.uid))
+        for a in old.armed:
+            try:
+                events += self.arm(a.spec, t_s, stack=True)[1]
+            except FailureError as exc:  # its interval is past on the new clock: say so, do not fail the reset
+                events.append(self._event("failure_disarmed", a.spec, t_s, f"{a.spec.describe()} not kept: {exc}", a.uid))
+        self._next_uid = max(self._next_uid, old.next_uid)
+        return events
 
     # --- commands -----------------------------------------------------------------------------
-    def arm(self, spec: FailureSpec, t_s: float) -> tuple[int, FailureEvent]:
+    def arm(self, spec: FailureSpec, t_s: float, *, replace: bool = False, stack: bool = False) -> tuple[int, list[FailureEvent]]:
         """Arm ``spec`` (validated by :func:`~sim_core.failures.catalogue.failure_from_mapping`); it fires at
-        the next :meth:`update` whose conditions hold.  Returns its number and the arming event."""
+        the next :meth:`update` whose conditions hold.  An item holds one pending arm: a second
+        one is refused, naming the first and its fire time (an FTE who armed engine.1 for t = 45 s
+        must not lose that by arming it again), unless ``replace``: then the first is disarmed
+        (a ``failure_replaced`` event) and the new one armed.  ``stack``: keep both (a scenario's
+        schedule may fail one item twice).  Returns its number and the events."""
         if spec.id not in self.known:
             raise FailureError(f"unknown failure id {spec.id!r}")
-        self._check_combination(spec)
+        pending = [] if stack else [a for a in self.armed if a.spec.id == spec.id]
+        if pending and not replace:
+            a = pending[0]
+            when = f"fires at t = {a.fire_s:.1f} s" if a.fire_s is not None else a.spec.trigger.describe()
+            raise FailureError(f"{spec.id} is already armed (uid {a.uid}, {when}): disarm it or send replace = true")
+        self._check_combination(spec, ignore=[a.uid for a in pending])
         t = spec.trigger
         if t.kind == "at" and t.at_s is not None and t.at_s < t_s and t.until_s is not None and t.until_s <= t_s:
             raise FailureError(f"{spec.id}: its whole interval ({t.at_s:g}..{t.until_s:g} s) is already past (t = {t_s:.2f} s)")
@@ -91,10 +126,18 @@ class FailureManager:
         if start is not None and t.until_s is not None and t.until_s <= start:
             raise FailureError(f"{spec.id}: it would start at t = {start:g} s, after its end until_s = {t.until_s:g} s")
         self._next_uid += 1
+        events = []
+        for a in pending:
+            self.armed.remove(a)
+            events.append(
+                self._event("failure_replaced", a.spec, t_s, f"{a.spec.describe()} (uid {a.uid}) disarmed: replaced by uid {uid}", a.uid)
+            )
         self.armed.append(Armed(uid, spec, t_s, fire))
-        return uid, self._event("failure_armed", spec, t_s, f"{spec.describe()} armed: {t.describe()}")
+        when = f" (fires at t = {fire:.1f} s)" if fire is not None and t.kind != "at" else ""
+        events.append(self._event("failure_armed", spec, t_s, f"{spec.describe()} armed: {t.describe()}{when}", uid))
+        return uid, events
 
-    def _check_combination(self, spec: FailureSpec) -> None:
+    def _check_combination(self, spec: FailureSpec, *, ignore: list[int]) -> None:
         """One surface cannot be failed whole and split, nor both halves at once: refuse."""
         base, _, side = spec.id.partition(".")
         if spec.id.startswith("engine.") or base not in ("elevator", "aileron", "rudder", "flaps"):
@@ -102,16 +145,17 @@ class FailureManager:
         others = {f"{base}.left", f"{base}.right"} - {spec.id} if side else {f"{base}.left", f"{base}.right"}
         if side:
             others.add(base)
-        busy = sorted({a.spec.id for a in self.armed} | set(self.active))
+        busy = sorted({a.spec.id for a in self.armed if a.uid not in ignore} | set(self.active))
         clash = [o for o in busy if o in others]
         if clash:
             raise FailureError(f"{spec.id} cannot be combined with {', '.join(clash)} (armed or active): clear it first")
 
-    def disarm(self, uid: int) -> Armed:
+    def disarm(self, uid: int, t_s: float) -> FailureEvent:
+        """Disarm the armed failure number ``uid``; returns its event."""
         for a in self.armed:
             if a.uid == uid:
                 self.armed.remove(a)
-                return a
+                return self._event("failure_disarmed", a.spec, t_s, f"{a.spec.describe()} (uid {a.uid}) disarmed", a.uid)
         raise FailureError(f"no armed failure number {uid}; armed: {', '.join(str(a.uid) for a in self.armed) or 'none'}")
 
     def clear(self, fid: str, t_s: float, *, why: str = "cleared") -> list[FailureEvent]:
@@ -121,10 +165,12 @@ class FailureManager:
         events = []
         for a in [a for a in self.armed if a.spec.id == fid]:
             self.armed.remove(a)
-            events.append(self._event("failure_disarmed", a.spec, t_s, f"{a.spec.describe()} disarmed"))
+            events.append(self._event("failure_disarmed", a.spec, t_s, f"{a.spec.describe()} (uid {a.uid}) disarmed", a.uid))
         if fid in self.active:
             act = self.active.pop(fid)
-            events.append(self._event("failure_cleared", act.spec, t_s, f"{act.spec.describe()} {why} after {t_s - act.on_s:.1f} s"))
+            ev = self._event("failure_cleared", act.spec, t_s, f"{act.spec.describe()} {why} after {t_s - act.on_s:.1f} s", act.uid)
+            ev["why"] = why  # "ended": its until/for came; "cleared": a command or a reset
+            events.append(ev)
         return events
 
     def clear_all(self, t_s: float) -> list[FailureEvent]:
@@ -153,7 +199,11 @@ class FailureManager:
                 self.armed.remove(a)  # its whole interval passed before it fired (a crossing never came)
                 events.append(
                     self._event(
-                        "failure_disarmed", a.spec, t_s, f"{a.spec.describe()} disarmed: until t = {t.until_s:g} s passed before it fired"
+                        "failure_disarmed",
+                        a.spec,
+                        t_s,
+                        f"{a.spec.describe()} (uid {a.uid}) disarmed: until t = {t.until_s:g} s passed before it fired",
+                        a.uid,
                     )
                 )
                 continue
@@ -162,14 +212,15 @@ class FailureManager:
             self.armed.remove(a)
             spec = a.spec
             if spec.id in self.active:
+                old = self.active[spec.id]
                 events.append(
-                    self._event("failure_replaced", spec, t_s, f"{self.active[spec.id].spec.describe()} replaced by {spec.describe()}")
+                    self._event("failure_replaced", old.spec, t_s, f"{old.spec.describe()} replaced by {spec.describe()}", old.uid)
                 )
             t = spec.trigger
             ends = t.until_s if t.until_s is not None else (t_s + t.for_s if t.for_s is not None else None)
             act = Active(a.uid, spec, t_s, ends, self._capture(spec, row, surf, lever))
             self.active[spec.id] = act
-            events.append(self._event("failure_active", spec, t_s, f"{spec.describe()} active ({t.describe()})"))
+            events.append(self._event("failure_active", spec, t_s, f"{spec.describe()} active ({t.describe()})", a.uid))
         return events
 
     def _due(self, a: Armed, t_s: float, row: dict[str, float]) -> bool:
@@ -202,8 +253,8 @@ class FailureManager:
             held["t0"] = _signal(row, "t_s")
         return held
 
-    def _event(self, kind: str, spec: FailureSpec, t_s: float, text: str) -> FailureEvent:
-        return {"kind": kind, "t_s": t_s, "failure": failure_to_mapping(spec), "text": text}
+    def _event(self, kind: str, spec: FailureSpec, t_s: float, text: str, uid: int) -> FailureEvent:
+        return {"kind": kind, "t_s": t_s, "uid": uid, "failure": failure_to_mapping(spec), "text": text}
 
     # --- effects ------------------------------------------------------------------------------
     def overrides(self, model_min: np.ndarray, model_max: np.ndarray, dt: float, trim: np.ndarray) -> dict[str, np.ndarray]:
@@ -277,19 +328,36 @@ class FailureManager:
         return out
 
     # --- observation ----------------------------------------------------------------------------
-    def listing(self, t_s: float) -> dict[str, list[FailureMapping]]:
-        """Armed failures (with the time to go where it is known) and active ones."""
-        armed: list[FailureMapping] = []
+    def listing(self, t_s: float, row: dict[str, float] | None = None, surf: np.ndarray | None = None) -> dict[str, list[ListingEntry]]:
+        """Armed failures (their fire time and the time to go where it is known; for a crossing
+        the signal's value now and the distance to its threshold, from ``row``) and active ones
+        (since when, until when, and the position a surface is held at: the jam's, or where a
+        hardover or a floating surface is now, from ``surf``).  SI, like the wire."""
+        armed: list[ListingEntry] = []
         for a in self.armed:
-            e: FailureMapping = {"uid": a.uid, **failure_to_mapping(a.spec), "trigger": a.spec.trigger.describe()}
+            e: ListingEntry = {"uid": a.uid, **failure_to_mapping(a.spec), "trigger": a.spec.trigger.describe()}
+            t = a.spec.trigger
             if a.fire_s is not None:
                 e["fires_in_s"] = max(0.0, a.fire_s - t_s)
+                e["fires_at_t_s"] = a.fire_s
+            elif t.kind == "now":
+                e["fires_in_s"], e["fires_at_t_s"] = 0.0, t_s
+            if t.kind == "crossing" and t.signal is not None:
+                now = _signal(row or {}, t.signal)
+                threshold = float(t.value if t.value is not None else 0.0)
+                e["watch"] = {"signal": t.signal, "now": now, "threshold": threshold, "direction": t.sense, "to_go": threshold - now}
             armed.append(e)
-        active: list[FailureMapping] = []
+        active: list[ListingEntry] = []
         for act in self.active.values():
-            e = {"uid": act.uid, **failure_to_mapping(act.spec), "since_s": act.on_s}
+            e = {"uid": act.uid, **failure_to_mapping(act.spec), "trigger": act.spec.trigger.describe(), "since_s": act.on_s}
             if act.ends_s is not None:
                 e["ends_in_s"] = max(0.0, act.ends_s - t_s)
+                e["ends_at_t_s"] = act.ends_s
+            d = self.known.get(act.spec.id)
+            if "position" in act.held:
+                e["position_rad"] = act.held["position"]
+            elif d is not None and d.system == "flight controls" and act.spec.mode in ("hardover", "float") and surf is not None:
+                e["position_rad"] = float(surf[d.index])
             active.append(e)
         return {"armed": armed, "active": active}
 

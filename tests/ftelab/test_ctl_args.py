@@ -137,6 +137,8 @@ def _sample(w: ctlargs.Way) -> tuple[list[str], object]:
         return [v], v
     if a.kind == "mass_map":
         return ["left=12.5"], {"left": 12.5}
+    if a.kind == "strings":
+        return ["alt_msl_m", "cas_mps"], ["alt_msl_m", "cas_mps"]
     raise AssertionError(a.kind)
 
 
