@@ -8,12 +8,15 @@ other command's arguments are shown each in the FTE unit of its SI unit (``Arg.u
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Mapping
 
 from ftelab.daemon import commands
 from ftelab.daemon.capabilities import WireMap
 from sim_core.fte_units import fte_text
 from sim_core.units import DEG_PER_RAD, M_PER_FT, MPS_PER_KT
+
+log = logging.getLogger(__name__)
 
 SURFACE_CONTROLS = ("elevator", "aileron", "rudder", "flap")
 """The controls whose test-input amplitude is a deflection (rad); the others take a fraction."""
@@ -36,8 +39,10 @@ def arg_text(command: str, name: str, value: object, args: Mapping[str, object])
         return name if value else f"no {name}"
     if name == "cg_x_mac" and isinstance(value, (int, float)):
         return f"CG {value * 100:.1f} % MAC"
-    if isinstance(value, dict):  # payload per station, fuel per tank (kg)
-        return f"{name.removesuffix('_kg')} " + (", ".join(f"{k} {v:.1f} kg" for k, v in value.items()) or "unchanged")
+    if isinstance(value, dict):
+        if all(isinstance(v, (int, float)) for v in value.values()):  # payload per station, fuel per tank (kg)
+            return f"{name.removesuffix('_kg')} " + (", ".join(f"{k} {float(v):.1f} kg" for k, v in value.items()) or "unchanged")
+        return f"{name} ({', '.join(map(str, value))})"  # a whole map (the weather): its parts; the source says what it set
     if isinstance(value, list):
         return f"{name} " + " ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value)
     if not isinstance(value, (int, float)):
@@ -101,6 +106,12 @@ _TEXTS: dict[str, Callable[[str, Mapping[str, object], WireMap], str]] = {"manoe
 
 
 def command_text(command: str, args: Mapping[str, object], result: WireMap, *, limit: int = 400) -> str:
-    """The message of a command's event, in FTE units (cut at ``limit`` characters)."""
-    text = _TEXTS.get(command, _generic)(command, args, result)
+    """The message of a command's event, in FTE units (cut at ``limit`` characters).  The
+    command has been applied already: a text that cannot be made must not turn that into a
+    failure, so it falls back to the command's name (and the log says why)."""
+    try:
+        text = _TEXTS.get(command, _generic)(command, args, result)
+    except Exception:  # noqa: BLE001 - see above
+        log.exception("cannot word the event of %s %r", command, dict(args))
+        text = command
     return text if len(text) <= limit else text[: limit - 1] + "…"
