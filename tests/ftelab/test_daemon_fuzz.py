@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 from ftelab import wire
 from ftelab.client import Client, CommandError
 from ftelab.daemon.commands import REGISTRY
-from ftelab.daemon.schema import MAX_NUMBERS, MAX_STRING, Arg
+from ftelab.daemon.schema import MAX_NUMBERS, MAX_STRING, MAX_STRINGS, Arg
 from tests.ftelab.daemon_helpers import DaemonProcess
 
 pytestmark = pytest.mark.live  # a daemon in a subprocess, in real time
@@ -81,7 +81,7 @@ def out_of_range(a: Arg) -> st.SearchStrategy[object]:
 
 def bad_values(a: Arg) -> st.SearchStrategy[object]:
     """Values the schema of ``a`` refuses."""
-    common = st.one_of(DEEP, WRONG_SHAPE) if a.kind not in ("map", "numbers", "mass_map") else DEEP
+    common = st.one_of(DEEP, WRONG_SHAPE) if a.kind not in ("map", "numbers", "mass_map", "strings") else DEEP
     if a.kind == "number":
         return st.one_of(
             common, NON_FINITE, out_of_range(a), HUGE if a.lo is None or a.hi is None else out_of_range(a), TEXT, st.booleans()
@@ -96,7 +96,12 @@ def bad_values(a: Arg) -> st.SearchStrategy[object]:
         )
     if a.kind == "string":
         wrong = [st.text(min_size=1, max_size=12).filter(lambda s: s not in a.choices)] if a.choices else []
-        return st.one_of(common, INT, st.floats(), st.booleans(), st.just("x" * (MAX_STRING + 1)), *wrong)
+        return st.one_of(common, INT, st.floats(), st.booleans(), st.just("x" * (a.max_chars + 1)), *wrong)
+    if a.kind == "strings":
+        return st.one_of(
+            common, TEXT, INT, st.just([]), st.lists(st.one_of(INT, st.just(""), st.just("x" * (MAX_STRING + 1))), min_size=1, max_size=3),
+            st.just(["t_s"] * (MAX_STRINGS + 1)),
+        )  # fmt: skip
     if a.kind == "bool":
         return st.one_of(common, INT, TEXT, st.floats())
     if a.kind == "numbers":
