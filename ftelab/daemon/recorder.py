@@ -1,5 +1,9 @@
 """Recording in the daemon: every physics frame (or every k-th) to CSV, with a JSON sidecar.
 
+The columns are chosen at the start (:class:`Columns`): some or all of the signals (SI), each
+again in FTE units if asked (``alt_msl_ft``, ``cas_kt``: :mod:`sim_core.fte_units`), and an
+``event`` text column (docs/recordings.md).
+
 Rows are buffered and written four times a second; the file is flushed to the operating system at
 every write, so a ``kill -9`` of the daemon loses at most the last quarter-second.  The sidecar
 (profile, scenario, loading, events with their times, versions) is written when recording starts

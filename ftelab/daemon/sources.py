@@ -30,6 +30,7 @@ from sim_core.environment.weather import presets as weather_presets
 from sim_core.errors import DivergenceError, SimError
 from sim_core.failures.catalogue import CROSSING_SIGNALS, TRIGGER_KEYS, catalogue_entries
 from sim_core.failures.history import FailureHistory
+from sim_core.fte_units import fte_text
 from sim_core.scenario import Scenario, ScriptedInput
 from sim_core.signals import signal_table
 from sim_core.simulation import Simulation, Snapshot
@@ -234,7 +235,9 @@ class EngineSource(
             self.sim.log_event("gust", "gust cancelled")
         else:
             self.sim.log_event(
-                "gust", f"1-cosine gust on {gust.axis}: {gust.amplitude_mps:.1f} m/s over {gust.length_m:.0f} m ({gust.shape})"
+                "gust",
+                f"1-cosine gust on {gust.axis}: {fte_text('tas_mps', gust.amplitude_mps)} "
+                f"over {fte_text('alt_msl_m', gust.length_m)} ({gust.shape})",
             )
         self.refresh()
 
@@ -246,8 +249,8 @@ class EngineSource(
         else:
             self.sim.log_event(
                 "storm",
-                f"microburst at north {storm.north_m:.0f} m, east {storm.east_m:.0f} m: "
-                f"radius {storm.radius_m:.0f} m, peak outflow {storm.u_max_mps:.1f} m/s",
+                f"microburst at north {fte_text('north_m', storm.north_m)}, east {fte_text('east_m', storm.east_m)}: "
+                f"radius {fte_text('north_m', storm.radius_m)}, peak outflow {fte_text('tas_mps', storm.u_max_mps)}",
             )
 
     def pop_events(self) -> Sequence[SourceEvent]:

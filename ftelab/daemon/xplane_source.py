@@ -38,6 +38,7 @@ from sim_core.failures.catalogue import (
     catalogue_entries,
     failure_from_mapping,
 )
+from sim_core.failures.history import FailureHistory
 from sim_core.failures.manager import FailureManager
 from sim_core.signals import signal_names, signal_table
 from xplane.catalogue import Catalogue
@@ -101,6 +102,8 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         self._events: list[dict[str, Any]] = []
         self._failure_defs: dict[str, FailureDef] = {}
         self.failures = FailureManager({}, 0)
+        self.history = FailureHistory()
+        """This session's failure events (the ``failures`` listing's ``history``)."""
         self._weather = WeatherSpec()
         self._pending: set[asyncio.Task[None]] = set()
         self._daemon: AlarmSink | None = None
@@ -198,6 +201,7 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
 
     def pop_events(self) -> Sequence[SourceEvent]:
         ev, self._events = self._events, []
+        self.history.record(ev)
         return ev
 
     # --- failures -----------------------------------------------------------------------------
@@ -311,7 +315,8 @@ class XPlaneSource(cap.Live, cap.Loading, cap.Failures, cap.Weather, cap.EventSo
         return self.failure_listing()
 
     def failure_listing(self) -> WireMap:
-        return {"t_s": self.time_s(), **self.failures.listing(self.time_s(), dict(zip(self.signal_names, self._row.tolist())))}
+        listing = self.failures.listing(self.time_s(), dict(zip(self.signal_names, self._row.tolist())))
+        return {"t_s": self.time_s(), **listing, "history": self.history.entries()}
 
     def active_failures(self) -> list[str]:
         return sorted(self.failures.active)

@@ -34,12 +34,13 @@ class FailureHistory:
     def record(self, events: Iterable[Mapping[str, object]]) -> None:
         """Note the failure events among ``events`` (others are ignored)."""
         for ev in events:
-            kind = str(ev.get("kind", ""))
-            what = (
-                "ended"
-                if kind == "failure_cleared" and ev.get("why") == "ended"
-                else _WHAT.get(kind, "cleared" if kind == "failure_cleared" else "")
-            )
+            kind, why = str(ev.get("kind", "")), ev.get("why")
+            if why == "kept":  # a reset kept it active
+                what = "reset"
+            elif kind == "failure_cleared":
+                what = "ended" if why == "ended" else "cleared"
+            else:
+                what = _WHAT.get(kind, "")
             if what:
                 self.add(ev, what)
 

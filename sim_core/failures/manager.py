@@ -82,7 +82,9 @@ class FailureManager:
         for fid, act in old.active.items():
             ends = None if act.ends_s is None else t_s + max(0.0, act.ends_s - old_t_s)
             self.active[fid] = Active(act.uid, act.spec, t_s, ends, dict(act.held))
-            events.append(self._event("failure_active", act.spec, t_s, f"{act.spec.describe()} kept active across the reset", act.uid))
+            kept = self._event("failure_active", act.spec, t_s, f"{act.spec.describe()} kept active across the reset", act.uid)
+            kept["why"] = "kept"
+            events.append(kept)
         for a in old.armed:
             try:
                 events += self.arm(a.spec, t_s, stack=True)[1]
