@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -37,7 +38,12 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     p.add_argument("--time-scale", default="1", metavar="X", help="simulated seconds per wall second, or 'max' (default 1)")
     p.add_argument("--frozen", action="store_true", help="start frozen")
     p.add_argument("--record", action="store_true", help="start recording at once")
-    p.add_argument("--record-dir", metavar="DIR", default="recordings", help="where every recording goes (default ./recordings)")
+    p.add_argument(
+        "--record-dir",
+        metavar="DIR",
+        default=os.environ.get("FTELAB_RECORD_DIR", "recordings"),
+        help="where every recording and the session test log go (default $FTELAB_RECORD_DIR, or ./recordings)",
+    )
     p.add_argument("--replay", metavar="FILE.csv", help="serve a recording instead of flying (pause, seek, time scale work)")
     p.add_argument("--tcp-port", type=port_number, metavar="PORT", help="also listen on 127.0.0.1:PORT (needs the token; off by default)")
     p.add_argument("--tcp-token", metavar="TOKEN", help="the TCP token (default: random, written to tcp-token beside the socket)")
@@ -167,6 +173,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
                 if peer is not None:
                     await peer.link.close()
             return 1
+        daemon.open_session_log()  # before --record's recording, so the log has it
         if args.record:
             try:
                 daemon.recording.start(None, None)

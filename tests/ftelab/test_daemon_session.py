@@ -113,6 +113,10 @@ def test_reset_without_keeps_puts_the_scenario_back_and_says_what_it_discarded(d
     assert desk.signals()["wind_e_mps"] == pytest.approx(0.0, abs=1e-9)
     event = desk.messages("command")[-1]
     assert event.startswith("reset to the initial condition; discarded loading:") and "weather:" in event and "failures:" in event
+    assert desk("reset", preview=True)["discards"] == []  # nothing differs from the initial condition any more
+    assert desk("reset")["discarded"] == [] and desk.messages("command")[-1].startswith(
+        "reset to the initial condition (nothing to discard)"
+    )
 
 
 def test_preview_says_what_would_be_discarded_in_fte_units_and_changes_nothing(desk: Desk) -> None:

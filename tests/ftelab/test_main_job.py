@@ -15,6 +15,7 @@ def test_main_job_starts_a_daemon_and_stops_it(tmp_path: Path, monkeypatch: pyte
     """Oracle: the CLI contract of README.md (make run, plain ``ftelab``): it starts a daemon on the default
     aircraft when none answers, and the daemon it started goes away cleanly (exit 0, no socket)."""
     monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path))
+    monkeypatch.setenv("FTELAB_RECORD_DIR", str(tmp_path / "recordings"))  # its session log goes there, not into the repository
     sock = tmp_path / "d.sock"
     assert not console_cli.daemon_answers(sock)
     proc, log = console_cli.start_daemon("f16", sock)
@@ -31,6 +32,8 @@ def test_main_job_starts_a_daemon_and_stops_it(tmp_path: Path, monkeypatch: pyte
     assert proc.returncode == 0
     assert not sock.exists()
     assert log == tmp_path / "ftelab" / "daemon.log" and "serving f16" in log.read_text()
+    (session_log,) = (tmp_path / "recordings").glob("session-*.md")
+    assert "aircraft: f16" in session_log.read_text() and "daemon stopping (signal SIGTERM)" in session_log.read_text()
 
 
 def test_a_daemon_that_cannot_start_is_reported(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
