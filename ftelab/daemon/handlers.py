@@ -27,6 +27,7 @@ from ftelab.daemon.context import (
     WithStop,
 )
 from ftelab.daemon.dispatch import on_desk, on_source, refusing
+from ftelab.daemon.keeping import PARTS
 from ftelab.daemon.schema import Args, CommandError
 from ftelab.daemon.snapshots import Saved
 from sim_core.analysis.trim import TrimTarget
@@ -100,7 +101,7 @@ def _jumped(d: Jump[StateSource]) -> None:
 
 @on_desk(c.RESET)
 def reset(d: Jump[Resetting], a: Args) -> WireMap:
-    keep = frozenset(p for p in ("loading", "weather", "failures") if a.flag(f"keep_{p}"))
+    keep = frozenset(p for p in PARTS if a.flag(f"keep_{p}"))
     if a.flag("preview"):
         return {"discards": d.source.reset_discards(keep)}
     outcome = d.source.reset(keep)

@@ -205,6 +205,8 @@ class Recordings:
         self._events = events
         self.record_dir = Path(os.path.abspath(record_dir))
         """Absolute: the notices name the file wherever the reader's working directory is."""
+        self.host = socket.gethostname()
+        """Where the files are (a console may run on another machine): asked once, not at every frame."""
         self.active: DaemonRecorder | None = None
 
     def summary(self) -> WireMap:
@@ -212,7 +214,7 @@ class Recordings:
         rec = self.active
         return {
             "active": rec is not None, "path": str(rec.path) if rec else None, "rows": rec.rows if rec else 0,
-            "host": socket.gethostname() if rec else None,
+            "host": self.host if rec else None,
         }  # fmt: skip
 
     def start(
@@ -241,7 +243,7 @@ class Recordings:
             "dt_s": src.dt,
             "rate_hz": 1.0 / (every * src.dt),
             "t_start_s": src.time_s(),
-            "host": socket.gethostname(),
+            "host": self.host,
             "columns": columns.units(_si_units(description)),
         }
         try:
@@ -254,7 +256,7 @@ class Recordings:
             )  # fmt: skip
             raise CommandError(wire.BAD_ARGS, f"record_start: cannot record to {path}: {reason}") from None
         self.active.add(src.current()[None, :])
-        host = socket.gethostname()
+        host = self.host
         rate = 1.0 / (every * src.dt)
         self._events.emit(
             "recording", f"recording started: {host}:{path} ({rate:g} Hz, {len(columns.names)} channels)", path=str(path), host=host
@@ -265,7 +267,7 @@ class Recordings:
         rec = self.active
         if rec is None:
             raise CommandError(wire.UNAVAILABLE, "not recording")
-        self._events.emit("recording", f"recording stopped: {socket.gethostname()}:{rec.path} ({rec.rows} rows)", path=str(rec.path))
+        self._events.emit("recording", f"recording stopped: {self.host}:{rec.path} ({rec.rows} rows)", path=str(rec.path))
         self.active = None
         return rec.close(t_end_s=self._source.time_s())
 
