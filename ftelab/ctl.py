@@ -174,6 +174,11 @@ def _watch(a: argparse.Namespace) -> int:
     return 0
 
 
+def _where(rec: dict[str, Any]) -> str:
+    """``host:/absolute/path`` of a recording (the host where the daemon wrote it)."""
+    return f"{rec['host']}:{rec['path']}" if rec.get("host") else str(rec["path"])
+
+
 def _human(name: str, result: dict[str, Any]) -> str:
     """A short human-readable rendering of a reply (FTE units where they matter)."""
     if name == "status":
@@ -183,11 +188,27 @@ def _human(name: str, result: dict[str, Any]) -> str:
             f"s, time scale {result['time_scale']}, source {result['source']}",
             f"pacing: {p['overruns']} overruns in {p['ticks']} ticks, jitter "
             f"p50 {p['jitter_p50_ms']:.2f} ms, p99 {p['jitter_p99_ms']:.2f} ms",
-            f"recording: {result['recording']['path'] if result['recording']['active'] else 'off'}",
+            f"recording: {_where(result['recording']) if result['recording']['active'] else 'off'}",
             f"clients: {len(result['clients'])}; snapshots: {', '.join(result['snapshots']) or 'none'}",
         ]
+        if result.get("session_log"):
+            lines.append(f"session log: {result['session_log']}")
+        if result.get("stop_reason"):
+            lines.append(f"STOPPED: {result['stop_reason']}")
         lines += [f"ALARM {al['id']} ({al['severity']}): {al['message']}" for al in result["alarms"]]
         return "\n".join(lines)
+    if name == "reset":
+        if "discards" in result:
+            return "\n".join(f"would discard {d['what']}: {d['detail']}" for d in result["discards"]) or "nothing to discard"
+        said = [f"kept {k['what']}: {k['detail']}" for k in result["kept"]] + [
+            f"discarded {d['what']}: {d['detail']}" for d in result["discarded"]
+        ]
+        return "\n".join([f"reset, t = {result['t_s']:.2f} s", *said])
+    if name in ("record_start", "record_stop"):
+        rows = f", {result['rows']} rows" if "rows" in result else f", {result['rate_hz']:g} Hz, {len(result['channels'])} channels"
+        return f"recording {'to' if name == 'record_start' else 'stopped'}: {_where(result)}{rows}"
+    if name == "note":
+        return f"noted at t = {result['t_s']:.2f} s"
     if name == "loading":
         v = "; ".join(result["violations"]) or "within limits"
         applied = "" if result["applied"] else " (not applied)"

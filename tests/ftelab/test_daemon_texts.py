@@ -145,3 +145,15 @@ def test_ctl_refuses_a_bool_that_is_not_one() -> None:
     """Oracle: ctl's usage errors (exit 2, naming the key): ``replace=maybe`` is not a bool."""
     with pytest.raises(ctl.Usage, match="replace wants true or false"):
         _ctl("fail", "engine.1", "flameout", "replace=maybe")
+
+
+def test_ctl_says_a_reset_and_a_recording_in_words() -> None:
+    """Oracle: the replies of docs/protocol.md: ctl's human output lists what a reset kept and
+    discarded (or would discard) with the daemon's own texts, and a recording as host:path."""
+    from ftelab.ctl import _human
+
+    reset = {"t_s": 0.0, "kept": [{"what": "loading", "detail": "2087 kg, CG 33.0 % MAC"}], "discarded": []}
+    assert _human("reset", reset) == "reset, t = 0.00 s\nkept loading: 2087 kg, CG 33.0 % MAC"
+    assert _human("reset", {"discards": []}) == "nothing to discard"
+    started = {"path": "/data/rec/a.csv", "host": "rig", "rate_hz": 120.0, "channels": ["t_s", "cas_mps"]}
+    assert _human("record_start", started) == "recording to: rig:/data/rec/a.csv, 120 Hz, 2 channels"
