@@ -31,7 +31,7 @@ from ftelab.daemon.session import Session
 from ftelab.daemon.session_log import SessionLog, header
 from ftelab.daemon.snapshots import SnapshotStore
 from ftelab.daemon.sources import SourceStopped
-from ftelab.daemon.texts import SILENT, command_text
+from ftelab.daemon.texts import CHANGES, SILENT, command_text
 from ftelab.daemon.watchdogs import LimitWatch, PacingWatch, Watched
 from sim_core.errors import SimError
 
@@ -411,8 +411,9 @@ class Daemon:
         if commands.REGISTRY[name].role == "instructor" and not args.get("preview"):  # a preview changes nothing
             if name not in SILENT:
                 self.events.emit(
-                    "command", f"{command_text(name, args, result)} ({session.label})", command=name, args=dict(args), client=session.label
-                )
+                    "command", f"{command_text(name, args, result)} ({session.label})", command=name, args=dict(args),
+                    client=session.label, changed=list(CHANGES.get(name, ())),
+                )  # fmt: skip
             self.publish_source_events()
             self._request_frames()
         return wire.ok_reply(command_id, result)

@@ -24,6 +24,15 @@ SURFACE_CONTROLS = ("elevator", "aileron", "rudder", "flap")
 SILENT = frozenset({"note"})
 """Commands that emit their own event (a note is its own event): no command event besides."""
 
+_ALL = ("state", "loading", "weather", "failures")
+CHANGES: dict[str, tuple[str, ...]] = {
+    "reset": _ALL, "snapshot_recall": _ALL, "trim": ("state",), "reposition": ("state",), "seek": ("state",),
+    "loading": ("loading",), "weather": ("weather",), "weather_preset": ("weather",), "gust": ("weather",), "storm": ("weather",),
+    "fail": ("failures",), "failure_clear": ("failures",), "failure_clear_all": ("failures",), "failure_disarm": ("failures",),
+}  # fmt: skip
+"""What a command changes of what the consoles show (a command event's ``changed``): a console
+that did not send it (another console, ``ftelab ctl``, a card) knows what to fetch again."""
+
 _UNITS: dict[str, tuple[float, str, int]] = {
     "rad": (DEG_PER_RAD, "deg", 1),
     "rad/s": (DEG_PER_RAD, "deg/s", 2),

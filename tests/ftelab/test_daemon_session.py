@@ -111,6 +111,7 @@ def test_reset_without_keeps_puts_the_scenario_back_and_says_what_it_discarded(d
     assert weather["weather"] == weather0["weather"] and weather["gust"] is None
     assert failures["armed"] == failures0["armed"] == [] and failures["active"] == []
     assert desk.signals()["wind_e_mps"] == pytest.approx(0.0, abs=1e-9)
+    assert desk.daemon.events.recent(1)[0]["data"]["changed"] == ["state", "loading", "weather", "failures"]
     event = desk.messages("command")[-1]
     assert event.startswith("reset to the initial condition; discarded loading:") and "weather:" in event and "failures:" in event
     assert desk("reset", preview=True)["discards"] == []  # nothing differs from the initial condition any more
