@@ -67,3 +67,14 @@ def test_jacobian_has_the_kinematic_entries() -> None:
     assert a[ix["alt_msl_m"], ix["theta_rad"]] == pytest.approx(sim.state[0], rel=1e-4)
     assert lm.b[ix["q_radps"], lm.input_names.index("elevator_rad")] < 0.0
     assert np.all(np.isfinite(a))
+
+
+def test_a_quaternion_simulation_linearises_to_the_same_model() -> None:
+    """Oracle: an independent path to the same point: the daemon flies quaternions, and the
+    quaternion of Euler angles (phi, theta, psi) is the same attitude, so the linear model of a
+    quaternion simulation at its initial trim equals the Euler one's (to the differencing error)."""
+    euler = linearise(Simulation("navion", attitude="euler"))
+    quat = linearise(Simulation("navion", attitude="quaternion"))
+    assert quat.state_names == euler.state_names
+    np.testing.assert_allclose(quat.a, euler.a, rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(quat.b, euler.b, rtol=1e-5, atol=1e-7)
