@@ -119,6 +119,11 @@ class Jump(OnSource[S_co], Protocol[S_co]):
     @property
     def pilot(self) -> Pilot: ...
 
+    @property
+    def alarms(self) -> AlarmBoard:
+        """(the loading alarm follows the loading a jump puts back)"""
+        ...
+
 
 class SnapshotJump(Jump[Snapshots], Protocol):
     @property

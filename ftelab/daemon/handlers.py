@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from ftelab import wire
+from ftelab.daemon import capabilities as cap
 from ftelab.daemon import commands as c
 from ftelab.daemon.capabilities import Controls, Manoeuvres, Resetting, Seeking, StateSource, Trimming, WireMap
 from ftelab.daemon.context import (
@@ -97,6 +98,25 @@ def _jumped(d: Jump[StateSource]) -> None:
     d.pilot.release()
     d.pilot.apply()
     d.clock.jumped()
+    _loading_alarm(d)
+
+
+LOADING_ALARM = "loading_limits"
+
+
+def _loading_alarm(d: Jump[StateSource]) -> None:
+    """The ``loading_limits`` alarm as the loading now says (a reset or a recall may have put
+    back a legal loading, or an illegal one: the alarm must not stay stale)."""
+    loading = cap.LOADING.of(d.source)
+    if loading is None:
+        return
+    violations = loading.loading_state().get("violations")
+    if isinstance(violations, list) and violations:
+        text = "loading outside the profile's limits: " + "; ".join(map(str, violations))
+        if d.alarms.message(LOADING_ALARM) != text:
+            d.alarms.raise_alarm(LOADING_ALARM, "warning", text, kind="limit", violations=violations)
+    else:
+        d.alarms.clear_alarm(LOADING_ALARM)
 
 
 @on_desk(c.RESET)
@@ -104,7 +124,8 @@ def reset(d: Jump[Resetting], a: Args) -> WireMap:
     keep = frozenset(p for p in PARTS if a.flag(f"keep_{p}"))
     if a.flag("preview"):
         return {"discards": d.source.reset_discards(keep)}
-    outcome = d.source.reset(keep)
+    with refusing(wire.TRIM_FAILED, TrimError):
+        outcome = d.source.reset(keep)
     _jumped(d)
     return {"t_s": d.source.time_s(), **outcome}
 
@@ -156,6 +177,7 @@ def snapshot_recall(d: SnapshotJump, a: Args) -> WireMap:
     d.pilot.restore(saved.controls)
     d.pilot.apply()
     d.clock.jumped()
+    _loading_alarm(d)
     return {"name": a.string("name"), "t_s": d.source.time_s(), "not_restored": list(NOT_IN_SNAPSHOTS)}
 
 
@@ -193,15 +215,10 @@ def loading(d: LoadingDesk, a: Args) -> WireMap:
         raise CommandError(wire.OUT_OF_LIMITS, "; ".join(violations) + " (send confirm = true to apply it anyway)")
     d.source.set_loading(payload_kg=payload, fuel_kg=fuel, cg_x_mac=cg)
     if violations:
-        d.alarms.raise_alarm(
-            "loading_limits",
-            "warning",
-            "loading outside the profile's limits: " + "; ".join(violations),
-            kind="limit",
-            violations=violations,
-        )
+        text = "loading outside the profile's limits: " + "; ".join(violations)
+        d.alarms.raise_alarm(LOADING_ALARM, "warning", text, kind="limit", violations=violations)
     else:
-        d.alarms.clear_alarm("loading_limits")
+        d.alarms.clear_alarm(LOADING_ALARM)
     return {**result, "applied": True}
 
 

@@ -105,7 +105,13 @@ class EngineSource(
         discarded = self.reset_discards(keep)
         t_s, fm = self.sim.time_s, self.sim.failures
         dropped = [(a.uid, a.spec, "armed") for a in fm.armed] + [(f.uid, f.spec, "active") for f in fm.active.values()]
-        self.sim.reset(keep)
+        snap = self.sim.snapshot()
+        try:
+            self.sim.reset(keep)
+        except SimError as exc:  # the scenario's trim at a kept loading or in a kept wind: refused, nothing changed
+            self.sim.restore(snap)
+            kept = " and ".join(p for p in PARTS if p in keep)
+            raise type(exc)(f"reset keeping the {kept}: {exc}" if kept else str(exc)) from None
         self.refresh()
         if "failures" not in keep:
             for uid, spec, state in dropped:

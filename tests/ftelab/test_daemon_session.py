@@ -437,3 +437,37 @@ def test_the_euler_option_keeps_the_old_variant() -> None:
     assert root.parse_args(["daemon"]).attitude == "quaternion"
     assert root.parse_args(["daemon", "--attitude", "euler"]).attitude == "euler"
     assert EngineSource("navion", Scenario(), attitude="euler").attitude == "euler"
+
+
+def test_the_loading_alarm_follows_the_loading_a_reset_or_a_recall_puts_back(desk: Desk) -> None:
+    """Oracle: issue 17 (screens must not stay stale after a reset or a recall): the
+    ``loading_limits`` alarm is active exactly while the loading is outside the limits: a reset
+    that keeps the illegal loading keeps it, a plain reset clears it, a recall of a snapshot
+    taken with the illegal loading raises it again."""
+
+    def alarmed() -> bool:
+        return any(a["id"] == "loading_limits" for a in desk("status")["alarms"])
+
+    desk("loading", cg_x_mac=0.60, confirm=True)  # far aft of any envelope
+    assert alarmed()
+    desk("snapshot_save", name="aft")
+    desk("reset", keep_loading=True)
+    assert alarmed()
+    desk("reset")
+    assert not alarmed()
+    desk("snapshot_recall", name="aft")
+    assert alarmed()
+
+
+def test_a_reset_that_cannot_trim_at_the_kept_loading_is_refused_and_changes_nothing(desk: Desk) -> None:
+    """Oracle: "bad input gets a clear error and changes nothing": at 150 % MAC no elevator trims
+    the aircraft, so a reset keeping that loading is refused (trim_failed, saying it kept the
+    loading) and the time, loading and failure history are as they were."""
+    desk("loading", cg_x_mac=1.5, confirm=True)
+    desk.fly(0.5)
+    before = desk("status")
+    with pytest.raises(CommandFailed) as err:
+        desk("reset", keep_loading=True)
+    assert err.value.code == "trim_failed" and err.value.message.startswith("reset keeping the loading: no trim")
+    after = desk("status")
+    assert (after["t_s"], after["loading"], after["failures"]) == (before["t_s"], before["loading"], before["failures"])
