@@ -110,8 +110,8 @@ class EngineSource(
             self.sim.reset(keep)
         except SimError as exc:  # the scenario's trim at a kept loading or in a kept wind: refused, nothing changed
             self.sim.restore(snap)
-            kept = " and ".join(p for p in PARTS if p in keep)
-            raise type(exc)(f"reset keeping the {kept}: {exc}" if kept else str(exc)) from None
+            parts = " and ".join(p for p in PARTS if p in keep)
+            raise type(exc)(f"reset keeping the {parts}: {exc}" if parts else str(exc)) from None
         self.refresh()
         if "failures" not in keep:
             for uid, spec, state in dropped:
