@@ -31,8 +31,8 @@ CROSSING_SIGNALS = ("alt_msl_m", "alt_agl_m", "cas_mps", "tas_mps", "alpha_rad",
 # ---------------------------------------------------------------- observation
 STATUS = REGISTRY.command(
     "status",
-    "run state, time, pacing, recording, clients, alarms, snapshots; loading (payload per station, fuel per tank, mass, CG), "
-    "failures and weather (null with a source that has none)",
+    "run state (and why a stopped run stopped), time, attitude variant, pacing, recording, session log, clients, alarms, snapshots; "
+    "loading (payload per station, fuel per tank, mass, CG), failures and weather (null with a source that has none)",
     role="observer",
     needs=cap.ANY_SOURCE,
 )
@@ -242,7 +242,13 @@ FAILURE_DISARM = REGISTRY.command(
     Arg("uid", "integer", "its number (from failures)", required=True, lo=1, hi=2**31, positional=True),
     needs=cap.FAILURES,
 )
-FAILURES = REGISTRY.command("failures", "armed failures (with the time to go) and active ones", role="observer", needs=cap.FAILURES)
+FAILURES = REGISTRY.command(
+    "failures",
+    "armed failures (fire time and time to go; a crossing's signal now and distance to go), active ones (since, until, "
+    "a held surface's position) and the history of this session's failures",
+    role="observer",
+    needs=cap.FAILURES,
+)
 
 # ---------------------------------------------------------------- weather
 WEATHER = REGISTRY.command(
