@@ -106,7 +106,9 @@ class FailureManager:
         pending = [] if stack else [a for a in self.armed if a.spec.id == spec.id]
         if pending and not replace:
             a = pending[0]
-            when = f"fires at t = {a.fire_s:.1f} s" if a.fire_s is not None else a.spec.trigger.describe()
+            when = (
+                f"fires at t = {a.fire_s:.1f} s" if a.fire_s is not None and a.spec.trigger.kind != "random" else a.spec.trigger.describe()
+            )
             raise FailureError(f"{spec.id} is already armed (uid {a.uid}, {when}): disarm it or send replace = true")
         self._check_combination(spec, ignore=[a.uid for a in pending])
         t = spec.trigger
@@ -135,7 +137,7 @@ class FailureManager:
                 self._event("failure_replaced", a.spec, t_s, f"{a.spec.describe()} (uid {a.uid}) disarmed: replaced by uid {uid}", a.uid)
             )
         self.armed.append(Armed(uid, spec, t_s, fire))
-        when = f" (fires at t = {fire:.1f} s)" if fire is not None and t.kind != "at" else ""
+        when = f" (fires at t = {fire:.1f} s)" if fire is not None and t.kind not in ("at", "random") else ""
         events.append(self._event("failure_armed", spec, t_s, f"{spec.describe()} armed: {t.describe()}{when}", uid))
         return uid, events
 
@@ -331,7 +333,8 @@ class FailureManager:
 
     # --- observation ----------------------------------------------------------------------------
     def listing(self, t_s: float, row: dict[str, float] | None = None, surf: np.ndarray | None = None) -> dict[str, list[ListingEntry]]:
-        """Armed failures (their fire time and the time to go where it is known; for a crossing
+        """Armed failures (their fire time and the time to go where it is known, not for a random
+        one, drawn at arming but meant to surprise; for a crossing
         the signal's value now and the distance to its threshold, from ``row``) and active ones
         (since when, until when, and the position a surface is held at: the jam's, or where a
         hardover or a floating surface is now, from ``surf``).  SI, like the wire."""
@@ -339,11 +342,15 @@ class FailureManager:
         for a in self.armed:
             e: ListingEntry = {"uid": a.uid, **failure_to_mapping(a.spec), "trigger": a.spec.trigger.describe()}
             t = a.spec.trigger
-            if a.fire_s is not None:
+            if t.kind == "random":  # drawn at arming, but not shown: a random failure is meant to surprise
+                e["fires_at_t_s"] = None
+            elif a.fire_s is not None:
                 e["fires_in_s"] = max(0.0, a.fire_s - t_s)
                 e["fires_at_t_s"] = a.fire_s
             elif t.kind == "now":
                 e["fires_in_s"], e["fires_at_t_s"] = 0.0, t_s
+            else:
+                e["fires_at_t_s"] = None
             if t.kind == "crossing" and t.signal is not None:
                 now = _signal(row or {}, t.signal)
                 threshold = float(t.value if t.value is not None else 0.0)

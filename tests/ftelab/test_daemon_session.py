@@ -233,6 +233,9 @@ def test_the_failures_listing_speaks_fire_times_distances_to_go_and_positions(de
     assert out["fires_at_t_s"] == pytest.approx(t0 + 20.0)
     crossing = desk("fail", id="elevator", mode="jam", position_rad=-0.04, signal="alt_msl_m", value=2000.0, sense="falling")
     assert crossing["fires_at_t_s"] is None
+    random = desk("fail", id="pitot", mode="blocked", mtbf_s=600.0, seed=3)  # its time is drawn, not shown
+    assert random["fires_at_t_s"] is None and "fires_in_s" not in next(e for e in random["armed"] if e["id"] == "pitot")
+    desk("failure_disarm", uid=random["uid"])
     listing = desk("failures")
     engine, elevator = sorted(listing["armed"], key=lambda e: e["id"])[::-1]
     assert engine["fires_at_t_s"] == pytest.approx(t0 + 20.0) and engine["fires_in_s"] == pytest.approx(20.0)
