@@ -111,7 +111,17 @@ def _reset(command: str, args: Mapping[str, object], result: WireMap) -> str:
     return out
 
 
-_TEXTS: dict[str, Callable[[str, Mapping[str, object], WireMap], str]] = {"manoeuvre": _manoeuvre, "reset": _reset}
+def _loading(command: str, args: Mapping[str, object], result: WireMap) -> str:
+    mass, cg = result.get("mass_kg"), result.get("cg_x_mac")
+    given = _generic(command, {k: v for k, v in args.items() if k != "confirm"}, result)
+    if not isinstance(mass, (int, float)) or not isinstance(cg, (int, float)):
+        return given
+    violations = result.get("violations")
+    outside = " (outside the limits, confirmed)" if isinstance(violations, list) and violations else ""
+    return f"{given}: now {mass:.0f} kg, CG {cg * 100:.1f} % MAC{outside}"
+
+
+_TEXTS: dict[str, Callable[[str, Mapping[str, object], WireMap], str]] = {"manoeuvre": _manoeuvre, "reset": _reset, "loading": _loading}
 
 
 def command_text(command: str, args: Mapping[str, object], result: WireMap, *, limit: int = 400) -> str:

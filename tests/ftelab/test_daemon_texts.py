@@ -50,6 +50,10 @@ def test_other_commands_speak_fte_units() -> None:
     assert (
         command_text("loading", {"cg_x_mac": 0.335, "fuel_kg": {"left_tip": 20.0}}, {}) == "loading: CG 33.5 % MAC, fuel left_tip 20.0 kg"
     )
+    applied = {"mass_kg": 2086.6, "cg_x_mac": 0.36, "violations": ["CG 36.0 % MAC is aft of the 35.0 % MAC limit"]}
+    assert command_text("loading", {"cg_x_mac": 0.36, "confirm": True}, applied) == (
+        "loading: CG 36.0 % MAC: now 2087 kg, CG 36.0 % MAC (outside the limits, confirmed)"
+    )
     fail = command_text("fail", {"id": "elevator", "mode": "jam", "signal": "alt_msl_m", "value": 2429.0}, {})
     assert fail == "fail: id elevator, mode jam, signal alt_msl_m, value 7969 ft"
 
