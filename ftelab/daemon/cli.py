@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -27,11 +28,22 @@ def add_parser(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> No
     p.add_argument("--scenario", metavar="FILE.toml", help="scenario file")
     p.add_argument("--socket", metavar="PATH", help="socket path (default $XDG_RUNTIME_DIR/ftelab/daemon.sock, or $FTELAB_SOCKET)")
     p.add_argument("--dt", type=float, metavar="S", help="physics time step (default 1/120 s)")
+    p.add_argument(
+        "--attitude",
+        choices=("quaternion", "euler"),
+        default="quaternion",
+        help="attitude integrated as quaternions (default: flies through any attitude) or Euler angles (singular at +/-90 deg pitch)",
+    )
     p.add_argument("--frame-rate", type=float, default=30.0, metavar="HZ", help="default frame rate offered to clients (default 30)")
     p.add_argument("--time-scale", default="1", metavar="X", help="simulated seconds per wall second, or 'max' (default 1)")
     p.add_argument("--frozen", action="store_true", help="start frozen")
     p.add_argument("--record", action="store_true", help="start recording at once")
-    p.add_argument("--record-dir", metavar="DIR", default="recordings", help="where every recording goes (default ./recordings)")
+    p.add_argument(
+        "--record-dir",
+        metavar="DIR",
+        default=os.environ.get("FTELAB_RECORD_DIR", "recordings"),
+        help="where every recording and the session test log go (default $FTELAB_RECORD_DIR, or ./recordings)",
+    )
     p.add_argument("--replay", metavar="FILE.csv", help="serve a recording instead of flying (pause, seek, time scale work)")
     p.add_argument("--tcp-port", type=port_number, metavar="PORT", help="also listen on 127.0.0.1:PORT (needs the token; off by default)")
     p.add_argument("--tcp-token", metavar="TOKEN", help="the TCP token (default: random, written to tcp-token beside the socket)")
@@ -102,7 +114,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
     else:
         ensure_compiled(lambda msg: print(msg, file=sys.stderr, flush=True))
         scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-        source = EngineSource(args.profile, scenario, dt=args.dt)
+        source = EngineSource(args.profile, scenario, dt=args.dt, attitude=args.attitude)
         if args.visual:
             from ftelab.daemon.visual import VisualStream
 
@@ -161,6 +173,7 @@ def cmd_daemon(args: argparse.Namespace) -> int:
                 if peer is not None:
                     await peer.link.close()
             return 1
+        daemon.open_session_log()  # before --record's recording, so the log has it
         if args.record:
             try:
                 daemon.recording.start(None, None)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from ftelab import wire
+from ftelab.daemon import capabilities as cap
 from ftelab.daemon import commands as c
 from ftelab.daemon.capabilities import Controls, Manoeuvres, Resetting, Seeking, StateSource, Trimming, WireMap
 from ftelab.daemon.context import (
@@ -27,6 +28,7 @@ from ftelab.daemon.context import (
     WithStop,
 )
 from ftelab.daemon.dispatch import on_desk, on_source, refusing
+from ftelab.daemon.keeping import PARTS
 from ftelab.daemon.schema import Args, CommandError
 from ftelab.daemon.snapshots import Saved
 from sim_core.analysis.trim import TrimTarget
@@ -96,13 +98,36 @@ def _jumped(d: Jump[StateSource]) -> None:
     d.pilot.release()
     d.pilot.apply()
     d.clock.jumped()
+    _loading_alarm(d)
+
+
+LOADING_ALARM = "loading_limits"
+
+
+def _loading_alarm(d: Jump[StateSource]) -> None:
+    """The ``loading_limits`` alarm as the loading now says (a reset or a recall may have put
+    back a legal loading, or an illegal one: the alarm must not stay stale)."""
+    loading = cap.LOADING.of(d.source)
+    if loading is None:
+        return
+    violations = loading.loading_state().get("violations")
+    if isinstance(violations, list) and violations:
+        text = "loading outside the profile's limits: " + "; ".join(map(str, violations))
+        if d.alarms.message(LOADING_ALARM) != text:
+            d.alarms.raise_alarm(LOADING_ALARM, "warning", text, kind="limit", violations=violations)
+    else:
+        d.alarms.clear_alarm(LOADING_ALARM)
 
 
 @on_desk(c.RESET)
 def reset(d: Jump[Resetting], a: Args) -> WireMap:
-    d.source.reset()
+    keep = frozenset(p for p in PARTS if a.flag(f"keep_{p}"))
+    if a.flag("preview"):
+        return {"discards": d.source.reset_discards(keep)}
+    with refusing(wire.TRIM_FAILED, TrimError):
+        outcome = d.source.reset(keep)
     _jumped(d)
-    return {"t_s": d.source.time_s()}
+    return {"t_s": d.source.time_s(), **outcome}
 
 
 def _trim(d: Jump[Trimming], target: TrimTarget) -> WireMap:
@@ -152,7 +177,16 @@ def snapshot_recall(d: SnapshotJump, a: Args) -> WireMap:
     d.pilot.restore(saved.controls)
     d.pilot.apply()
     d.clock.jumped()
-    return {"name": a.string("name"), "t_s": d.source.time_s()}
+    _loading_alarm(d)
+    return {"name": a.string("name"), "t_s": d.source.time_s(), "not_restored": list(NOT_IN_SNAPSHOTS)}
+
+
+NOT_IN_SNAPSHOTS: tuple[str, ...] = ()
+"""What a snapshot does not hold (``snapshot_recall``'s ``not_restored``).  It holds the whole
+state: the rigid body, the surfaces and engines, the loading, the weather (its spec, the storm
+cell, a gust in progress and the turbulence filters' state), the failures (armed and active,
+with what they hold), the trim, the scripted inputs and the pilot's command inputs; what is
+not put back is the session's own record (the events, the failure history, the recording)."""
 
 
 @on_desk(c.SNAPSHOT_LIST)
@@ -181,11 +215,21 @@ def loading(d: LoadingDesk, a: Args) -> WireMap:
         raise CommandError(wire.OUT_OF_LIMITS, "; ".join(violations) + " (send confirm = true to apply it anyway)")
     d.source.set_loading(payload_kg=payload, fuel_kg=fuel, cg_x_mac=cg)
     if violations:
-        d.alarms.raise_alarm("loading_limits", "warning", "; ".join(violations))
-        d.events.emit("limit", "loading outside the profile's limits: " + "; ".join(violations), violations=violations)
+        text = "loading outside the profile's limits: " + "; ".join(violations)
+        d.alarms.raise_alarm(LOADING_ALARM, "warning", text, kind="limit", violations=violations)
     else:
-        d.alarms.clear_alarm("loading_limits")
+        d.alarms.clear_alarm(LOADING_ALARM)
     return {**result, "applied": True}
+
+
+@on_desk(c.NOTE)
+def note(d: WithEvents, a: Args) -> WireMap:
+    text = a.string("text").strip()
+    bad = sorted({ch for ch in text if not ch.isprintable()})
+    if bad:
+        raise CommandError(wire.BAD_ARGS, f"note: text holds characters that do not print ({', '.join(repr(ch) for ch in bad[:5])})")
+    ev = d.events.emit("note", text)
+    return {"t_s": ev["t_s"]}
 
 
 # ---------------------------------------------------------------- controls
@@ -229,7 +273,9 @@ def manoeuvre(src: Manoeuvres, a: Args) -> WireMap:
 # ---------------------------------------------------------------- recording and replay
 @on_desk(c.RECORD_START)
 def record_start(d: WithRecording, a: Args) -> WireMap:
-    return d.recording.start(a.get_string("path"), a.get_number("rate_hz"))
+    return d.recording.start(
+        a.get_string("path"), a.get_number("rate_hz"), channels=a.names("channels"), fte_units=a.flag("fte_units"), events=a.flag("events")
+    )
 
 
 @on_desk(c.RECORD_STOP)
