@@ -444,7 +444,7 @@ class ConsoleApp(App[None]):
     def _say_reset(self, reply: Reply | None) -> None:
         if reply is None:
             return
-        kept, discarded = (", ".join(map(str, reply.get(k) or [])) for k in ("kept", "discarded"))
+        kept, discarded = (", ".join(str(mapping(p).get("what", p)) for p in reply.get(k) or []) for k in ("kept", "discarded"))
         parts = [f"kept {kept}" if kept else "", f"put back {discarded}" if discarded else ""]
         said = "; ".join(p for p in parts if p)
         self.notify(f"Reset to the initial condition{': ' + said if said else ''}")

@@ -4,6 +4,7 @@ it tried, so the edit loop stays free of real time and subprocesses."""
 
 from __future__ import annotations
 
+import os
 import socket
 import subprocess
 from collections.abc import Iterator
@@ -30,3 +31,18 @@ def _live_needs_its_mark(request: pytest.FixtureRequest, monkeypatch: pytest.Mon
         monkeypatch.setattr(socket.socket, "bind", _refuse("binds a socket"))
         monkeypatch.setattr(socket.socket, "connect", _refuse("connects a socket"))
     yield
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _files_in_a_temporary_place(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """The daemons the tests start write their session logs and recordings, and the consoles their
+    exports, under pytest's temporary directory, never into the checkout (unless a test says where)."""
+    saved = {k: os.environ.get(k) for k in ("FTELAB_RECORD_DIR", "FTELAB_EXPORT_DIR")}
+    os.environ["FTELAB_RECORD_DIR"] = str(tmp_path_factory.mktemp("recordings"))
+    os.environ["FTELAB_EXPORT_DIR"] = str(tmp_path_factory.mktemp("exports"))
+    yield
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v

@@ -44,8 +44,8 @@ class ScriptedLink(RecordedLink):
         if name == "reset":
             if args.get("preview"):
                 return {"discards": copy.deepcopy(DISCARDS)}
-            kept = [w for w in ("loading", "weather", "failures") if args.get(f"keep_{w}")]
-            return {"t_s": 0.0, "kept": kept, "discarded": [w for w in ("loading", "weather", "failures") if w not in kept]}
+            kept = [d for d in DISCARDS if args.get(f"keep_{d['what']}")]
+            return {"t_s": 0.0, "kept": kept, "discarded": [d for d in DISCARDS if d not in kept]}
         if name == "note":
             if not args.get("text"):
                 raise CommandError("bad_args", "note: text is empty")
