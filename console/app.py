@@ -38,7 +38,7 @@ from console.widgets.envelope import CgEnvelope
 from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
-from console.widgets.strip import GROUPS, window_label
+from console.widgets.strip import window_label
 from console.widgets.views import AircraftViews
 from console.workers import start
 from ftelab.client import ClientError, CommandError
@@ -458,7 +458,7 @@ class ConsoleApp(App[None]):
             if keys:
                 await panel.set_groups(keys)
 
-        self.push_screen(ChannelsDialog([(g.key, g.title) for g in GROUPS], set(panel.groups)), chosen)
+        self.push_screen(ChannelsDialog(panel.channel_choices(), set(panel.groups)), chosen)
 
     def action_acknowledge(self) -> None:
         self.store.acknowledge()

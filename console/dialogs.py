@@ -181,18 +181,23 @@ class ChoiceDialog(_Dialog[str]):
 
 
 class ChannelsDialog(_Dialog[list[str]]):
-    """Which strip-chart groups to plot: space toggles, enter applies."""
+    """Which strip-chart channels to plot: the fixed groups, then any signal of the catalogue (each
+    in its FTE unit; ``console.panels.observer.ObserverPanel.channel_choices``).  Space toggles,
+    enter applies."""
 
     BINDINGS = [*CANCEL, Binding("enter", "apply", "Apply", priority=True)]
+    DEFAULT_CSS = """
+    ChannelsDialog SelectionList { height: auto; max-height: 30; }
+    """
 
-    def __init__(self, groups: list[tuple[str, str]], selected: set[str]) -> None:
+    def __init__(self, channels: list[tuple[str, str]], selected: set[str]) -> None:
         super().__init__()
-        self._groups, self._selected = groups, selected
+        self._channels, self._selected = channels, selected
 
     def compose(self) -> ComposeResult:
         with Vertical():
-            yield Label("Strip-chart channels", classes="title")
-            yield SelectionList[str](*((title, key, key in self._selected) for key, title in self._groups), id="groups")
+            yield Label("Strip-chart channels (groups, then single signals)", classes="title")
+            yield SelectionList[str](*((title, key, key in self._selected) for key, title in self._channels), id="groups")
             yield Label("space toggles, enter applies, escape cancels", classes="hint")
 
     def action_apply(self) -> None:

@@ -7,7 +7,7 @@ footer, and do something, only while one of their screens is shown; they run the
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from textual.actions import parse
 from textual.binding import Binding, BindingType
@@ -46,6 +46,7 @@ TABS: tuple[tuple[str, str], ...] = (
 FORMS = ("loading", "environment")
 FAILURES = ("failures",)
 ENVIRONMENT = ("environment",)
+OBSERVER = ("observer",)
 
 
 def _flight(key: str, action: str, label: str, help: str, *, footer: bool = True, display: str | None = None) -> Key:
@@ -64,6 +65,23 @@ _TIME_SCALE_KEYS = (
     ("equals_sign", 0, "Real time", "back to real time (x1)", "="),
 )
 """(key, direction, label, help, display) of the time-scale keys (``action_time_scale``)."""
+
+def _chart(key: str, name: str, label: str, help: str, *, display: str | None = None, footer: bool = True) -> Key:
+    """A strip-chart key of the Observer screen: it only changes the picture, so observers have it too."""
+    return replace(_panel(key, name, label, help, screens=OBSERVER, instructor=False), display=display, footer=footer)
+
+
+CHART_KEYS: tuple[Key, ...] = (
+    _chart("p", "chart_pause", "Pause", "strip charts: freeze the picture (the flight goes on), or back to live"),
+    _chart("left_square_bracket", "chart_back", "Back", "strip charts: scroll back a quarter window (pauses)", display="["),
+    _chart("right_square_bracket", "chart_forward", "Fwd", "strip charts: scroll forward a quarter window", display="]", footer=False),
+    _chart("z", "chart_zoom_in", "Zoom in", "strip charts: a shorter window (10 s .. 10 min)"),
+    _chart("Z", "chart_zoom_out", "Zoom out", "strip charts: a longer window", footer=False),
+    _chart("less_than_sign", "cursor_back", "Cursor", "strip charts: cursor back, with every channel's value at it (pauses)", display="<"),
+    _chart("greater_than_sign", "cursor_forward", "Cursor fwd", "strip charts: cursor forward", display=">", footer=False),
+    _chart("end", "chart_live", "Live", "strip charts: back to live (the last window, moving on)"),
+)
+"""The Observer's strip-chart keys (``ObserverPanel.action_<name>``)."""
 
 KEYS: tuple[Key, ...] = (
     *(Key(str(i + 1), f"show_tab('{tid}')", title, f"show the {title} screen", footer=False) for i, (tid, title) in enumerate(TABS)),
@@ -107,6 +125,7 @@ KEYS: tuple[Key, ...] = (
     _panel("P", "save_preset", "Save preset", "save the daemon's weather now as your own preset", screens=ENVIRONMENT),
     _panel("g", "gust", "Gust", "a 1-cosine gust along a body axis", screens=ENVIRONMENT),
     _panel("b", "storm", "Storm", "place or remove a microburst (downdraft and outflow)", screens=ENVIRONMENT),
+    *CHART_KEYS,
 )
 
 TIME_SCALES: tuple[float, ...] = (0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)

@@ -1,6 +1,10 @@
 """What the console knows: the newest frame, a rolling history for the strip charts, events and
 alarms.  Frames are ingested as they arrive; the screens read this store on their own timers, so a
-slow terminal always shows the latest state and never a backlog."""
+slow terminal always shows the latest state and never a backlog.
+
+The history runs on a *chart time* that never goes back: the simulated time plus an offset that
+grows at each jump back (reset, snapshot recall), so the strip charts show the flight before and
+after a jump side by side, with a J mark at the jump, instead of starting again empty."""
 
 from __future__ import annotations
 
@@ -12,16 +16,39 @@ from typing import Any
 import numpy as np
 
 from console.values import finite, mapping, number
+from console.widgets.chart_marks import JUMP_COMMANDS, PlacedMark, mark_for
 
 HISTORY_S = 600.0
 """Longest strip-chart window (10 min)."""
 SAMPLE_HZ = 10.0
 """History resolution (strip charts redraw at a few hertz; 10 samples a second is plenty)."""
 
-MARKED_KINDS = frozenset({"command", "limit", "alarm", "sim"})
-"""Events that get a mark on the strip charts' time axis: what the FTE did, and what went wrong."""
-UNMARKED_COMMANDS = frozenset({"snapshot_save", "record_start", "record_stop", "time_scale"})
-"""Commands that do not change the flight (no mark)."""
+JUMP_MATCH_S = 3.0
+"""A reset or recall command and the time jump it caused are one mark when they come within this
+(chart time) of each other, in either order (the reply, the event and the next frame race)."""
+FUTURE_MARK_S = 1.0
+"""An event later than the newest frame by more than this belongs to a flight before a jump back
+(a backlog after a reconnect): it gets no mark (it would land in the wrong place)."""
+
+
+@dataclass(frozen=True)
+class Trace:
+    """The history over a stretch of chart time, at full resolution."""
+
+    t: np.ndarray
+    """Chart time (s), increasing."""
+    sim_t: np.ndarray
+    """Simulated time of each sample (s)."""
+    cols: dict[str, np.ndarray]
+    """Signal values (SI) by name."""
+
+    def decimated(self, max_points: int) -> Trace:
+        """Every k-th sample so that at most ``max_points`` remain (the newest is kept)."""
+        step = max(1, -(-len(self.t) // max(1, max_points)))
+        if step == 1:
+            return self
+        keep = np.arange(len(self.t) - 1, -1, -step)[::-1]
+        return Trace(self.t[keep], self.sim_t[keep], {n: v[keep] for n, v in self.cols.items()})
 
 
 @dataclass
@@ -37,17 +64,30 @@ class Store:
     """The events in the order of their wall-clock time (``wall_s``)."""
     alarms: dict[str, dict[str, Any]] = field(default_factory=dict)
     unacknowledged: set[str] = field(default_factory=set)
-    markers: deque[tuple[float, str]] = field(default_factory=lambda: deque(maxlen=200))
-    """(t_s, label) of events worth a mark on the strip charts' time axis."""
+    markers: deque[PlacedMark] = field(default_factory=lambda: deque(maxlen=200))
+    """The marks on the strip charts' time axis (:mod:`console.widgets.chart_marks`), oldest first."""
     frames: int = 0
+    offset_s: float = 0.0
+    """Chart time - simulated time: the sum of the jumps back so far."""
 
     def __post_init__(self) -> None:
         self._n = int(HISTORY_S * SAMPLE_HZ) + 1
         self._t = np.full(self._n, np.nan)
+        self._sim = np.full(self._n, np.nan)
         self._v = np.full((self._n, 0), np.nan)
         self._i = 0
         self._count = 0
         self._last_t = -math.inf
+        """Chart time of the newest sample."""
+        self._frame_t = -math.inf
+        """Simulated time of the newest frame."""
+        self._numbers: dict[str, int] = {}
+        self._pending_jump: tuple[float, str] | None = None
+        """(chart time, label) of a reset or recall command whose jump has not come yet."""
+        self.last_jump_t = -math.inf
+        """Chart time of the latest jump back (the trend arrows look only after it)."""
+        self._offsets: deque[tuple[float, float]] = deque(maxlen=1000)
+        """(chart time of a jump, the offset from then on)."""
 
     # --- ingest ---------------------------------------------------------------------------
     def command_available(self, name: str) -> bool:
@@ -73,7 +113,6 @@ class Store:
             self._v = np.full((self._n, len(names)), np.nan)
             self._t[:] = np.nan
             self._count = 0
-            self._last_t = -math.inf
 
     def add_frame(self, frame: dict[str, Any]) -> bool:
         """Take a frame; one without a finite time or a signals map is ignored (False).  Signal
@@ -86,17 +125,19 @@ class Store:
         self.latest = {**frame, "t_s": t, "signals": sig}
         self.values = sig
         self.frames += 1
-        if t < self._last_t - 1e-9:  # reset, recall, seek: time went back; start the history again
-            self._t[:] = np.nan
-            self._count = 0
-            self._last_t = -math.inf
-            kept = [(tm, label) for tm, label in self.markers if tm <= t]
-            self.markers.clear()
-            self.markers.extend(kept)
-        if t - self._last_t < 1.0 / SAMPLE_HZ - 1e-9:
+        if t < self._frame_t - 1e-9:  # reset, recall, seek: time went back; the chart time goes on
+            self._jump(t)
+        self._frame_t = t
+        chart_t = t + self.offset_s
+        if self._pending_jump is not None and chart_t - self._pending_jump[0] > JUMP_MATCH_S:
+            at, label = self._pending_jump  # a reset or recall that did not put the time back
+            self._pending_jump = None
+            self._place(PlacedMark(at, at - self.offset_s, self._number("J"), label))
+        if chart_t - self._last_t < 1.0 / SAMPLE_HZ - 1e-9:
             return True
-        self._last_t = t
-        self._t[self._i] = t
+        self._last_t = chart_t
+        self._t[self._i] = chart_t
+        self._sim[self._i] = t
         self._v[self._i, :] = [sig.get(n, np.nan) for n in self.signals]
         self._i = (self._i + 1) % self._n
         self._count = min(self._count + 1, self._n)
@@ -118,11 +159,68 @@ class Store:
                 self.events.popleft()
                 at = max(0, at - 1)
             self.events.insert(at, event)
-        data = mapping(event.get("data"))
-        t = number(event.get("t_s"))
-        if event.get("kind") in MARKED_KINDS and data.get("command") not in UNMARKED_COMMANDS and math.isfinite(t):
-            self.markers.append((t, str(data.get("command") or event.get("kind", ""))))
+        self._mark(event)
         return newest
+
+    # --- marks and jumps --------------------------------------------------------------------
+    @property
+    def chart_now(self) -> float:
+        """Chart time of the newest frame (-inf before the first)."""
+        return self._frame_t + self.offset_s
+
+    def offset_s_at(self, chart_t: float) -> float:
+        """Chart time - simulated time at chart time ``chart_t`` (the offset changes at each jump)."""
+        for at, offset in reversed(self._offsets):
+            if chart_t >= at:
+                return offset
+        return 0.0
+
+    def _number(self, letter: str) -> str:
+        self._numbers[letter] = self._numbers.get(letter, 0) + 1
+        return f"{letter}{self._numbers[letter]}"
+
+    def _place(self, mark: PlacedMark) -> None:
+        """Add a mark in chart-time order (a manoeuvre's mark may lie ahead of later events')."""
+        at = len(self.markers)
+        while at > 0 and self.markers[at - 1].chart_t > mark.chart_t:
+            at -= 1
+        if len(self.markers) == self.markers.maxlen:
+            self.markers.popleft()
+            at = max(0, at - 1)
+        self.markers.insert(at, mark)
+
+    def _mark(self, event: dict[str, Any]) -> None:
+        data = mapping(event.get("data"))
+        jump = JUMP_COMMANDS.get(str(data.get("command"))) if event.get("kind") == "command" else None
+        if jump is not None:
+            self._label_jump(jump)
+            return
+        mark = mark_for(event)
+        if mark is None or (mark.type != "M" and mark.sim_t > self._frame_t + FUTURE_MARK_S):
+            return
+        self._place(PlacedMark(mark.sim_t + self.offset_s, mark.sim_t, self._number(mark.type), mark.text))
+
+    def _jump(self, t: float) -> None:
+        """Time went back to ``t``: move the chart time on past the newest sample and mark it."""
+        before = max(self._last_t, self._frame_t + self.offset_s)
+        self.offset_s = before + 1.0 / SAMPLE_HZ - t
+        self.last_jump_t = t + self.offset_s
+        self._offsets.append((self.last_jump_t, self.offset_s))
+        label = "time jump"
+        if self._pending_jump is not None:
+            label = self._pending_jump[1]
+            self._pending_jump = None
+        self._place(PlacedMark(self.last_jump_t, t, self._number("J"), label))
+
+    def _label_jump(self, label: str) -> None:
+        """A reset or recall command: it names the jump that just came, or the next one."""
+        now = self.chart_now
+        for k in range(len(self.markers) - 1, -1, -1):
+            m = self.markers[k]
+            if m.label.startswith("J") and m.text == "time jump" and now - m.chart_t <= JUMP_MATCH_S:
+                self.markers[k] = PlacedMark(m.chart_t, m.sim_t, m.label, label)
+                return
+        self._pending_jump = (now, label)
 
     def add_alarm(self, alarm: dict[str, Any]) -> None:
         if "id" not in alarm:
@@ -140,17 +238,24 @@ class Store:
 
     # --- read -----------------------------------------------------------------------------
     def history(self, names: list[str], window_s: float, max_points: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """(t, {name: values}) over the last ``window_s``, decimated to ``max_points``."""
+        """(chart t, {name: values}) over the last ``window_s``, decimated to ``max_points``."""
+        trace = self.between(names, self._last_t - window_s, self._last_t).decimated(max_points)
+        return trace.t, trace.cols
+
+    def recent(self, names: list[str], seconds: float) -> Trace:
+        """The last ``seconds`` of history, none of it from before the latest jump back."""
+        return self.between(names, max(self._last_t - seconds, self.last_jump_t), self._last_t)
+
+    def between(self, names: list[str], t0: float, t1: float) -> Trace:
+        """The samples with chart time in [t0, t1], at full resolution (10 Hz: 6000 at most)."""
         if self._count == 0:
-            return np.zeros(0), {n: np.zeros(0) for n in names}
-        idx = (self._i - self._count + np.arange(self._count)) % self._n
-        t = self._t[idx]
-        keep = t >= t[-1] - window_s
-        idx, t = idx[keep], t[keep]
-        step = max(1, len(idx) // max(1, max_points))
-        idx, t = idx[::step], t[::step]
+            return Trace(np.zeros(0), np.zeros(0), {n: np.zeros(0) for n in names if n in self.signals})
+        start = self._i - self._count
+        t = np.concatenate((self._t[start:], self._t[: self._i])) if start < 0 else self._t[start : self._i]
+        lo, hi = np.searchsorted(t, t0, side="left"), np.searchsorted(t, t1, side="right")
+        idx = (start + np.arange(lo, hi)) % self._n
         cols = {n: self.signals.index(n) for n in names if n in self.signals}
-        return t, {n: self._v[idx, c] for n, c in cols.items()}
+        return Trace(self._t[idx], self._sim[idx], {n: self._v[idx, c] for n, c in cols.items()})
 
 
 _REQUIRED = {

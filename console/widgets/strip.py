@@ -1,5 +1,7 @@
-"""Strip charts (plotext through textual-plotext) of channel groups over a time window, with the
-events marked on the time axis."""
+"""Strip charts (plotext through textual-plotext) of channel groups over the shown stretch of
+the history (:class:`~console.widgets.chart_view.ChartView`), with round y ticks, angles on a
+wrap-aware scale, the events marked (M1, F1 ...), min/max over the window in the title and, while
+paused, a cursor with each channel's value in the x label."""
 
 from __future__ import annotations
 
@@ -9,8 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 from textual_plotext import PlotextPlot
 
-from console.store import Store
-from console.units import Q
+from console.store import Store, Trace
+from console.units import Quantity, quantity
+from console.widgets.chart_scale import angle_scale, tick_labels, ticks, whole_turn_ticks
+from console.widgets.chart_view import ChartView, window_label
+from console.widgets.chart_marks import PlacedMark
+
+__all__ = ["GROUPS", "GROUP_BY_KEY", "Group", "StripChart", "group_for", "window_label"]
 
 
 @dataclass(frozen=True)
@@ -33,55 +40,163 @@ GROUPS: tuple[Group, ...] = (
     Group("surfaces", "Aileron, elevator, rudder (deg)", ("aileron_rad", "elevator_rad", "rudder_rad"), 4.0),
     Group("vs", "Vertical speed (fpm)", ("vs_mps",), 1000.0),
     Group("nz", "Load factor nz (g)", ("nz_g",), 1.0),
+    Group("rates", "Body rates p, q, r (deg/s)", ("p_radps", "q_radps", "r_radps"), 10.0),
+    Group("ias_tas", "Indicated (CAS) against true airspeed (kt)", ("cas_mps", "tas_mps"), 20.0),
 )
 GROUP_BY_KEY = {g.key: g for g in GROUPS}
+SIGNAL_PREFIX = "signal:"
+"""A channel key naming one signal of the catalogue (``signal:thrust_1_n``) rather than a group."""
 COLORS = ("cyan", "orange", "green", "magenta")
+MARK_COLORS = {"M": "cyan", "F": "red", "C": "white", "A": "red", "J": "magenta"}
+CURSOR_COLOR = "yellow"
+MIN_SPAN_DEAD_BANDS = 20.0
+"""A single signal's smallest y range: twenty trend dead bands (200 ft-ish for altitude)."""
 
 
-def window_label(window_s: float) -> str:
-    return f"{window_s:.0f} s" if window_s < 60 else f"{window_s / 60:.0f} min"
+def group_for(key: str) -> Group | None:
+    """The group of a channel key: a fixed group, or one signal of the catalogue in its FTE unit."""
+    if key in GROUP_BY_KEY:
+        return GROUP_BY_KEY[key]
+    if key.startswith(SIGNAL_PREFIX):
+        q = quantity(key[len(SIGNAL_PREFIX) :])
+        if q is not None:
+            span = max(q.dead_band * MIN_SPAN_DEAD_BANDS, 10.0 ** (1 - q.decimals))
+            return Group(key, f"{q.label} ({q.unit})" if q.unit else q.label, (q.signal,), span)
+    return None
+
+
+def _runs(y: np.ndarray, breaks: np.ndarray) -> list[slice]:
+    """The stretches of finite ``y`` that do not cross a break (``breaks[i]``: a new run starts at i)."""
+    ok = np.isfinite(y)
+    start = ok & (~np.concatenate(([False], ok[:-1])) | breaks)
+    begins = np.flatnonzero(start)
+    out = []
+    for b in begins:
+        stop = b + 1
+        while stop < len(y) and ok[stop] and not breaks[stop]:
+            stop += 1
+        out.append(slice(b, stop))
+    return out
+
+
+def _fmt(q: Quantity, v: float) -> str:
+    if not math.isfinite(v):
+        return "----"
+    if q.wrap_lo is not None:  # rounded first: -0.01 deg of heading reads 0.0, not 360.0
+        v = (round(v, q.decimals) - q.wrap_lo) % 360.0 + q.wrap_lo
+    return f"{v:.{q.decimals}f}"
 
 
 class StripChart(PlotextPlot):
-    def __init__(self, store: Store, group: Group, *, window_s: float = 120.0) -> None:
+    def __init__(self, store: Store, group: Group, view: ChartView) -> None:
         super().__init__()
         self.store = store
         self.group = group
-        self.window_s = window_s
+        self.view = view
+        self.quantities = [q for q in (quantity(n) for n in group.signals) if q is not None]
+        self._drawn: tuple[object, ...] | None = None
+        self.readout = ""
+        """The cursor's read-out as drawn (``t 35.2 s: CAS 250.1 ...``), empty while live."""
 
     def redraw(self) -> None:
+        now = self.store.chart_now
+        t0, t1 = self.view.span(now)
+        key = (t0, t1, self.view.cursor, self.view.window_s, self.size, len(self.store.markers), self.store.markers[-1] if self.store.markers else None)
+        if not self.view.live and key == self._drawn:
+            return  # paused: the picture is frozen, and drawing it again costs a plotext render
+        self._drawn = key
+        full = self.store.between([q.signal for q in self.quantities], t0, t1)
+        trace = full.decimated(max(20, 2 * self.size.width))  # braille: two dots per cell
         plt = self.plt
         plt.clear_data()
-        t, cols = self.store.history(list(self.group.signals), self.window_s, max(20, self.size.width))
-        plt.title(f"{self.group.title}, last {window_label(self.window_s)}")
-        if t.size:
-            t_rel = t - t[-1]
-            lo, hi = math.inf, -math.inf
-            for k, name in enumerate(self.group.signals):
-                if name not in cols:
-                    continue
-                q = Q[name]
-                y = cols[name] * q.factor
-                ok = np.isfinite(y)
-                if not ok.any():
-                    continue
-                if q.wrap360:  # no jump at north: unwrap, then show the newest value in 0..360
-                    y[ok] = np.unwrap(y[ok], period=360.0)
-                    y[ok] -= 360.0 * np.floor(y[ok][-1] / 360.0)
-                lo, hi = min(lo, float(y[ok].min())), max(hi, float(y[ok].max()))
-                plt.plot(
-                    t_rel[ok].tolist(),
-                    y[ok].tolist(),
-                    label=q.label if len(self.group.signals) > 1 else None,
-                    color=COLORS[k % len(COLORS)],
-                    marker="braille",
-                )
-            if math.isfinite(lo):
-                mid, half = 0.5 * (lo + hi), 0.5 * max(hi - lo, self.group.min_span)
-                plt.ylim(mid - 1.05 * half, mid + 1.05 * half)
-            for tm, _label in self.store.markers:  # events (commands, limits) on the time axis
-                if t[-1] - self.window_s <= tm <= t[-1]:
-                    plt.vline(tm - t[-1], "red")
-            plt.xlim(-self.window_s, 0.0)
-        plt.xlabel("s")
+        ref = self.view.ref(now)
+        if trace.t.size:
+            self._draw(full, trace, ref)
+        else:
+            plt.title(self.group.title)
+            plt.xlabel("s")
+        plt.xlim(t0 - ref, t1 - ref)
         self.refresh()
+
+    def _display(self, trace: Trace) -> list[np.ndarray]:
+        return [trace.cols[q.signal] * q.factor + q.offset if q.signal in trace.cols else np.full(len(trace.t), np.nan) for q in self.quantities]
+
+    def _draw(self, full: Trace, trace: Trace, ref: float) -> None:
+        p = self.plt
+        wrap_lo = self.quantities[0].wrap_lo if self.quantities and all(q.wrap_lo is not None for q in self.quantities) else None
+        ys, full_ys = self._display(trace), self._display(full)
+        continuous = True
+        if wrap_lo is not None:
+            scale = angle_scale(ys, wrap_lo=wrap_lo)
+            ys, continuous = scale.series, scale.continuous
+            full_ys = angle_scale(full_ys, wrap_lo=wrap_lo).series
+        jumps = [m.chart_t for m in self.store.markers if m.label.startswith("J") and trace.t[0] < m.chart_t <= trace.t[-1]]
+        breaks = np.zeros(len(trace.t), dtype=bool)
+        for tj in jumps:  # the flights before and after a reset or recall are not joined
+            breaks[np.searchsorted(trace.t, tj)] = True
+        x = trace.t - ref
+        lo, hi = math.inf, -math.inf
+        for k, (q, y) in enumerate(zip(self.quantities, ys)):
+            label = q.label if len(self.quantities) > 1 else None
+            for run in _runs(y, breaks):
+                p.plot(x[run].tolist(), y[run].tolist(), label=label, color=COLORS[k % len(COLORS)], marker="braille")
+                label = None
+            ok = y[np.isfinite(y)]
+            if ok.size:
+                lo, hi = min(lo, float(ok.min())), max(hi, float(ok.max()))
+        if not continuous and wrap_lo is not None:
+            lo, hi = wrap_lo, wrap_lo + 360.0
+            yt = whole_turn_ticks(wrap_lo)
+            p.yticks(yt, tick_labels(yt))
+        elif math.isfinite(lo):
+            mid, half = 0.5 * (lo + hi), 0.5 * max(hi - lo, self.group.min_span)
+            lo, hi = mid - 1.05 * half, mid + 1.05 * half
+            yt = ticks(lo, hi, target=max(2, (self.size.height - 4) // 2))
+            p.yticks(yt, tick_labels(yt, wrap_lo=wrap_lo))
+        if math.isfinite(lo):
+            p.ylim(lo, hi)
+            self._marks(ref, hi)
+        p.title(self._title(full_ys))
+        self.readout = self._cursor(full, full_ys, ref, lo, hi)
+        p.xlabel(self.readout or "s")
+
+    def _marks(self, ref: float, top: float) -> None:
+        """The event marks in the window: a line and its label (M1, F2) at the top."""
+        t0, t1 = self.view.span(self.store.chart_now)
+        for m in marks_in(self.store, t0, t1):
+            self.plt.vline(m.chart_t - ref, MARK_COLORS[m.label[0]])
+            self.plt.text(m.label, m.chart_t - ref, top, color=MARK_COLORS[m.label[0]], alignment="left")
+
+    def _title(self, full_ys: list[np.ndarray]) -> str:
+        """The group's title and each channel's min..max over the window (FTE units)."""
+        parts = []
+        for q, y in zip(self.quantities, full_ys):
+            ok = y[np.isfinite(y)]
+            if ok.size:
+                rng = f"{_fmt(q, float(ok.min()))}..{_fmt(q, float(ok.max()))}"
+                parts.append(f"{q.name} {rng}" if len(self.quantities) > 1 else f"min..max {rng}")
+        width = max(8, self.size.width - 6)  # plotext drops a title wider than its plot
+        title = self.group.title
+        if parts and len(title) + 2 + len("  ".join(parts)) > width:
+            title = title.split(" (")[0] if "(" in title else title
+        while parts and len(title) + 2 + len("  ".join(parts)) > width:
+            parts.pop()
+        return (f"{title}  " + "  ".join(parts) if parts else title)[:width]
+
+    def _cursor(self, full: Trace, full_ys: list[np.ndarray], ref: float, lo: float, hi: float) -> str:
+        """While paused: the cursor line and the value of each channel at it (the nearest sample)."""
+        cursor = self.view.cursor
+        if cursor is None or not full.t.size:
+            return ""
+        i = int(np.clip(np.searchsorted(full.t, cursor), 0, len(full.t) - 1))
+        if i > 0 and abs(full.t[i - 1] - cursor) < abs(full.t[i] - cursor):
+            i -= 1
+        self.plt.vline(cursor - ref, CURSOR_COLOR)
+        values = "  ".join(f"{q.name} {_fmt(q, float(y[i]))}" for q, y in zip(self.quantities, full_ys))
+        return f"t {full.sim_t[i]:.1f} s ({cursor - ref:+.1f} s): {values}"
+
+
+def marks_in(store: Store, t0: float, t1: float) -> list[PlacedMark]:
+    """The marks with chart time in [t0, t1] (the legend lists them)."""
+    return [m for m in store.markers if t0 <= m.chart_t <= t1]
+
