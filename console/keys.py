@@ -72,7 +72,7 @@ def _chart(key: str, name: str, label: str, help: str, *, display: str | None = 
 
 
 CHART_KEYS: tuple[Key, ...] = (
-    _chart("p", "chart_pause", "Pause", "strip charts: freeze the picture (the flight goes on), or back to live"),
+    _chart("h", "chart_pause", "Pause", "strip charts: pause the picture (the flight goes on), or back to live"),
     _chart("left_square_bracket", "chart_back", "Back", "strip charts: scroll back a quarter window (pauses)", display="["),
     _chart("right_square_bracket", "chart_forward", "Fwd", "strip charts: scroll forward a quarter window", display="]", footer=False),
     _chart("z", "chart_zoom_in", "Zoom in", "strip charts: a shorter window (10 s .. 10 min)"),

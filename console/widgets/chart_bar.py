@@ -16,17 +16,18 @@ MARK_STYLES = {"M": "cyan", "F": "red", "C": "bold", "A": "red", "J": "magenta"}
 
 
 def state_text(view: ChartView, store: Store) -> str:
-    """``LIVE, last 2 min`` or ``PAUSED at t 40.1 s, 2 min window, cursor t 35.2 s``."""
+    """``LIVE, last 2 min ...`` or ``PAUSED at t 40.1 s, 2 min window, cursor -4.9 s`` (the charts'
+    x labels say the cursor's sample time and values)."""
     if view.live:
-        return f"LIVE, last {window_label(view.window_s)}   p pause  [ ] scroll  z/Z zoom  < > cursor"
+        return f"LIVE, last {window_label(view.window_s)}   h pause  [ ] scroll  z/Z zoom  < > cursor"
     ref = view.paused_at if view.paused_at is not None else store.chart_now
     sim_ref = ref - store.offset_s_at(ref)
     back = ref - view.end
     where = f", ends {back:.0f} s before the pause" if back > 0.05 else ""
     cursor = ""
     if view.cursor is not None:
-        cursor = f", cursor t {view.cursor - store.offset_s_at(view.cursor):.1f} s ({view.cursor - ref:+.1f} s)"
-    return f"PAUSED at t {sim_ref:.1f} s, {window_label(view.window_s)} window{where}{cursor}   end: back to live"
+        cursor = f", cursor {view.cursor - ref:+.1f} s"
+    return f"PAUSED at t {sim_ref:.1f} s, {window_label(view.window_s)} window{where}{cursor}   end live"
 
 
 def legend_items(marks: list[PlacedMark]) -> list[str]:

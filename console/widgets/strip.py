@@ -116,6 +116,8 @@ class StripChart(PlotextPlot):
             plt.title(self.group.title)
             plt.xlabel("s")
         plt.xlim(t0 - ref, t1 - ref)
+        xt = ticks(t0 - ref, t1 - ref, target=max(2, self.size.width // 12))
+        plt.xticks(xt, tick_labels(xt))
         self.refresh()
 
     def _display(self, trace: Trace) -> list[np.ndarray]:

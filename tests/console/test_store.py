@@ -36,21 +36,61 @@ def test_history_is_sampled_windowed_and_decimated() -> None:
     assert len(t) <= 61
 
 
-def test_time_going_back_restarts_the_history_and_drops_later_marks() -> None:
-    """Oracle: after a reset or a recall the simulated time goes back: the charts must not join the
-    old and the new flight, and event marks after the new time no longer apply."""
+def test_the_history_goes_on_across_a_reset_with_a_mark_at_the_jump() -> None:
+    """Oracle: by hand.  10 s flown (samples at 0.0 .. 9.9 s), then a reset puts the simulated
+    time back to 0 and 5 s more are flown.  The chart time goes on: the first sample after the
+    reset is one sample period (0.1 s) after the last one before it (chart 10.0 s, sim 0.0 s); the
+    offset is 10.0 s, so the last chart time is 14.9 s; nothing is lost; the reset command's event
+    (here before the jump's frame) names the jump mark J1; marks before the jump stay where they were."""
     st = Store()
     st.set_catalogue(CATALOGUE, "instructor")
     for k in range(100):
-        st.add_frame(frame(k / 10.0))
+        st.add_frame(frame(k / 10.0, alt=1000.0 + k))
     st.add_event({"t_s": 2.0, "kind": "command", "data": {"command": "freeze"}})
-    st.add_event({"t_s": 8.0, "kind": "command", "data": {"command": "manoeuvre"}})
+    st.add_event({"t_s": 8.0, "kind": "command", "data": {"command": "trim"}})
     st.add_event({"t_s": 9.0, "kind": "command", "data": {"command": "snapshot_save"}})  # changes nothing: no mark
-    assert [m[1] for m in st.markers] == ["freeze", "manoeuvre"]
+    st.add_event({"t_s": 0.0, "kind": "command", "data": {"command": "reset"}})  # comes before the frame at t = 0
+    for k in range(50):
+        st.add_frame(frame(k / 10.0, alt=500.0))
+    trace = st.between(["alt_msl_m"], -math.inf, math.inf)
+    assert len(trace.t) == 150 and np.all(np.diff(trace.t) > 0.099)
+    assert trace.t[100] == pytest.approx(10.0) and trace.sim_t[100] == 0.0 and trace.cols["alt_msl_m"][99] == 1099.0
+    assert st.offset_s == pytest.approx(10.0) and st.chart_now == pytest.approx(14.9)
+    assert [(m.label, m.text) for m in st.markers] == [("C1", "freeze"), ("C2", "trim"), ("J1", "reset")]
+    assert st.markers[-1].chart_t == pytest.approx(10.0) and st.markers[1].chart_t == 8.0
+    assert st.offset_s_at(9.0) == 0.0 and st.offset_s_at(12.0) == pytest.approx(10.0)
+    assert len(st.recent(["alt_msl_m"], 600.0).t) == 50  # the trend looks only after the jump
+
+
+def test_a_recall_event_after_its_jump_names_it_and_later_marks_follow_the_offset() -> None:
+    """Oracle: by hand.  Flown to 20 s, a snapshot taken at 5 s recalled: the frame at 5 s comes
+    first (mark "time jump"), its command event just after renames it "recall".  An alarm at
+    sim 6 s is then at chart 20.0 - 0.1 + ... : offset = 19.9 + 0.1 - 5 = 15, chart 21 s."""
+    st = Store()
+    st.set_catalogue(CATALOGUE, "instructor")
+    for k in range(200):
+        st.add_frame(frame(k / 10.0))
     st.add_frame(frame(5.0))
-    t, _ = st.history(["alt_msl_m"], 600.0, 1000)
-    assert list(t) == [5.0]
-    assert [m[1] for m in st.markers] == ["freeze"]
+    assert st.markers[-1].text == "time jump"
+    st.add_event({"t_s": 5.0, "kind": "command", "data": {"command": "snapshot_recall", "args": {"name": "a"}}})
+    for k in range(51, 61):
+        st.add_frame(frame(k / 10.0))
+    st.add_event({"t_s": 6.0, "kind": "alarm", "message": "alarm stall: ...", "data": {"alarm": "stall", "severity": "warning"}})
+    assert [(m.label, m.text) for m in st.markers] == [("J1", "recall"), ("A1", "alarm stall")]
+    assert st.offset_s == pytest.approx(15.0) and st.markers[-1].chart_t == pytest.approx(21.0)
+
+
+def test_a_manoeuvre_mark_lies_at_its_start_and_marks_stay_in_time_order() -> None:
+    """Oracle: by hand: a doublet commanded at 1 s with a 5 s delay is marked at 6 s (M1), a trim
+    commanded at 3 s (C1) comes before it; the pacing alarm is not marked."""
+    st = Store()
+    st.set_catalogue(CATALOGUE, "instructor")
+    for k in range(40):
+        st.add_frame(frame(k / 10.0))
+    st.add_event({"t_s": 1.0, "kind": "command", "data": {"command": "manoeuvre", "args": {"control": "elevator", "shape": "doublet", "amplitude": 0.0349, "delay_s": 5.0}}})
+    st.add_event({"t_s": 3.0, "kind": "command", "data": {"command": "trim"}})
+    st.add_event({"t_s": 3.5, "kind": "alarm", "message": "alarm pacing: overrun", "data": {"alarm": "pacing", "severity": "warning"}})
+    assert [(m.label, m.chart_t) for m in st.markers] == [("C1", 3.0), ("M1", 6.0)]
 
 
 def test_garbage_is_ignored_or_shown_as_dashes() -> None:
