@@ -29,11 +29,17 @@ def nice_step(span: float, target: int) -> float:
 
 
 def ticks(lo: float, hi: float, *, target: int = 5) -> list[float]:
-    """The multiples of :func:`nice_step` inside [lo, hi] (at least ``target`` / 2 of them)."""
-    step = nice_step(hi - lo, target)
-    first = math.ceil(lo / step - 1e-9)
-    last = math.floor(hi / step + 1e-9)
-    return [round(k * step, 10) + 0.0 for k in range(first, last + 1)]
+    """The multiples of :func:`nice_step` inside [lo, hi]: at most ``target`` + 1, and at least
+    two (a finer step is taken when the range falls between two ticks of the coarser one)."""
+    if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
+        return []
+    while True:
+        step = nice_step(hi - lo, target)
+        first = math.ceil(lo / step - 1e-9)
+        last = math.floor(hi / step + 1e-9)
+        if last > first or target >= 64:
+            return [round(k * step, 10) + 0.0 for k in range(first, last + 1)]
+        target *= 2
 
 
 def tick_labels(values: list[float], *, wrap_lo: float | None = None) -> list[str]:

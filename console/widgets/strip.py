@@ -49,6 +49,8 @@ SIGNAL_PREFIX = "signal:"
 COLORS = ("cyan", "orange", "green", "magenta")
 MARK_COLORS = {"M": "cyan", "F": "red", "C": "white", "A": "red", "J": "magenta"}
 CURSOR_COLOR = "yellow"
+PLOT_FRAME_ROWS = 6
+"""Rows of a chart that are not its plot: title, two borders, the x ticks' two rows, the x label."""
 MIN_SPAN_DEAD_BANDS = 20.0
 """A single signal's smallest y range: twenty trend dead bands (200 ft-ish for altitude)."""
 
@@ -153,7 +155,7 @@ class StripChart(PlotextPlot):
         elif math.isfinite(lo):
             mid, half = 0.5 * (lo + hi), 0.5 * max(hi - lo, self.group.min_span)
             lo, hi = mid - 1.05 * half, mid + 1.05 * half
-            yt = ticks(lo, hi, target=max(2, (self.size.height - 4) // 2))
+            yt = ticks(lo, hi, target=max(3, self.size.height - PLOT_FRAME_ROWS))
             p.yticks(yt, tick_labels(yt, wrap_lo=wrap_lo))
         if math.isfinite(lo):
             p.ylim(lo, hi)

@@ -173,3 +173,10 @@ def test_any_signal_has_an_fte_unit_and_a_label_that_fits() -> None:
     group = group_for("signal:q_radps")
     assert group is not None and group.title == "Pitch rate (deg/s)" and group.signals == ("q_radps",)
     assert group_for("signal:no_such_signal") is None and group_for("rates") is not None
+
+
+def test_a_range_between_two_coarse_ticks_gets_a_finer_step() -> None:
+    """Oracle: by hand: 41.6..193.6 in 2 parts would be steps of 100 (only 100 inside): one tick
+    says nothing, so the step halves to 50: 50, 100, 150."""
+    assert ticks(41.6, 193.6, target=2) == [50.0, 100.0, 150.0]
+    assert ticks(5.0, 5.0) == [] and ticks(0.0, math.nan) == []
