@@ -24,6 +24,9 @@ TREND_S = 2.0
 """The trend is the least-squares slope of the last two seconds of history (20 samples at 10 Hz):
 long enough to smooth turbulence, short enough to show a change within a breath."""
 UP, DOWN, STEADY = "↑", "↓", "→"
+TREND_EVERY_S = 0.5
+"""The arrows are worked out again after this much history (the numbers repaint at 10 Hz; a
+trend over two seconds does not change faster, and this keeps the read-outs cheap)."""
 
 
 def trend_arrow(t: np.ndarray, si: np.ndarray, q: Quantity) -> str:
@@ -53,13 +56,27 @@ class Readouts(Widget):
         super().__init__(id=id)
         self.store = store
         self.names = names
+        self._arrows: dict[str, str] = {}
+        self._arrows_at: tuple[float, int] = (float("nan"), 0)
+        """(chart time, rows) the arrows were worked out for."""
+
+    def arrows(self, names: tuple[str, ...]) -> dict[str, str]:
+        """The trend arrow of each read-out (:func:`trend_arrow`), at most every TREND_EVERY_S."""
+        now = self.store.chart_now
+        at, rows = self._arrows_at
+        if rows == len(names) and abs(now - at) < TREND_EVERY_S:
+            return self._arrows
+        recent = self.store.recent(list(names), TREND_S)
+        self._arrows = {n: trend_arrow(recent.t, recent.cols[n], Q[n]) for n in names if n in recent.cols}
+        self._arrows_at = (now, len(names))
+        return self._arrows
 
     def render(self) -> Text:
         v = self.store.values
         width = max(1, self.size.width)
         label_w = max(3, width - VALUE_W - 1 - UNIT_W - ARROW_W)
         shown = self.names[: max(1, self.size.height)]
-        recent = self.store.recent(list(shown), TREND_S)
+        arrows = self.arrows(shown)
         out = Text(no_wrap=True, overflow="crop")
         for i, name in enumerate(shown):
             q = Q[name]
@@ -67,8 +84,7 @@ class Readouts(Widget):
             out.append(f"{label[:label_w]:<{label_w}}")
             out.append(f"{q.text(v.get(name)).strip():>{VALUE_W}}", "bold")
             out.append(f" {q.unit:<{UNIT_W}}"[: UNIT_W + 1], "dim")
-            col = recent.cols.get(name)
-            arrow = trend_arrow(recent.t, col, q) if col is not None else ""
+            arrow = arrows.get(name, "")
             out.append(f" {arrow:<1}", "bold" if arrow in (UP, DOWN) else "dim")
             if i < len(shown) - 1:
                 out.append("\n")

@@ -108,7 +108,7 @@ class StripChart(PlotextPlot):
             return  # paused: the picture is frozen, and drawing it again costs a plotext render
         self._drawn = key
         full = self.store.between([q.signal for q in self.quantities], t0, t1)
-        trace = full.decimated(max(20, 2 * self.size.width))  # braille: two dots per cell
+        trace = full.decimated(max(20, self.size.width))  # a point per cell: plotext joins them with lines
         plt = self.plt
         plt.clear_data()
         ref = self.view.ref(now)
