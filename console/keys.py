@@ -66,6 +66,7 @@ _TIME_SCALE_KEYS = (
 )
 """(key, direction, label, help, display) of the time-scale keys (``action_time_scale``)."""
 
+
 def _chart(key: str, name: str, label: str, help: str, *, display: str | None = None, footer: bool = True) -> Key:
     """A strip-chart key of the Observer screen: it only changes the picture, so observers have it too."""
     return replace(_panel(key, name, label, help, screens=OBSERVER, instructor=False), display=display, footer=footer)

@@ -13,9 +13,9 @@ from textual_plotext import PlotextPlot
 
 from console.store import Store, Trace
 from console.units import Quantity, quantity
+from console.widgets.chart_marks import PlacedMark
 from console.widgets.chart_scale import angle_scale, tick_labels, ticks, whole_turn_ticks
 from console.widgets.chart_view import ChartView, window_label
-from console.widgets.chart_marks import PlacedMark
 
 __all__ = ["GROUPS", "GROUP_BY_KEY", "Group", "StripChart", "group_for", "window_label"]
 
@@ -103,7 +103,15 @@ class StripChart(PlotextPlot):
     def redraw(self) -> None:
         now = self.store.chart_now
         t0, t1 = self.view.span(now)
-        key = (t0, t1, self.view.cursor, self.view.window_s, self.size, len(self.store.markers), self.store.markers[-1] if self.store.markers else None)
+        key = (
+            t0,
+            t1,
+            self.view.cursor,
+            self.view.window_s,
+            self.size,
+            len(self.store.markers),
+            self.store.markers[-1] if self.store.markers else None,
+        )
         if not self.view.live and key == self._drawn:
             return  # paused: the picture is frozen, and drawing it again costs a plotext render
         self._drawn = key
@@ -123,7 +131,9 @@ class StripChart(PlotextPlot):
         self.refresh()
 
     def _display(self, trace: Trace) -> list[np.ndarray]:
-        return [trace.cols[q.signal] * q.factor + q.offset if q.signal in trace.cols else np.full(len(trace.t), np.nan) for q in self.quantities]
+        return [
+            trace.cols[q.signal] * q.factor + q.offset if q.signal in trace.cols else np.full(len(trace.t), np.nan) for q in self.quantities
+        ]
 
     def _draw(self, full: Trace, trace: Trace, ref: float) -> None:
         p = self.plt
@@ -203,4 +213,3 @@ class StripChart(PlotextPlot):
 def marks_in(store: Store, t0: float, t1: float) -> list[PlacedMark]:
     """The marks with chart time in [t0, t1] (the legend lists them)."""
     return [m for m in store.markers if t0 <= m.chart_t <= t1]
-

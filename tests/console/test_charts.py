@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from console.units import Q, SHORT_W, quantity
+from console.units import SHORT_W, Q, quantity
 from console.widgets.chart_marks import mark_for
 from console.widgets.chart_scale import angle_scale, nice_step, tick_labels, ticks, whole_turn_ticks
 from console.widgets.chart_view import ChartView

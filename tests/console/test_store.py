@@ -87,7 +87,13 @@ def test_a_manoeuvre_mark_lies_at_its_start_and_marks_stay_in_time_order() -> No
     st.set_catalogue(CATALOGUE, "instructor")
     for k in range(40):
         st.add_frame(frame(k / 10.0))
-    st.add_event({"t_s": 1.0, "kind": "command", "data": {"command": "manoeuvre", "args": {"control": "elevator", "shape": "doublet", "amplitude": 0.0349, "delay_s": 5.0}}})
+    st.add_event(
+        {
+            "t_s": 1.0,
+            "kind": "command",
+            "data": {"command": "manoeuvre", "args": {"control": "elevator", "shape": "doublet", "amplitude": 0.0349, "delay_s": 5.0}},
+        }
+    )
     st.add_event({"t_s": 3.0, "kind": "command", "data": {"command": "trim"}})
     st.add_event({"t_s": 3.5, "kind": "alarm", "message": "alarm pacing: overrun", "data": {"alarm": "pacing", "severity": "warning"}})
     assert [(m.label, m.chart_t) for m in st.markers] == [("C1", 3.0), ("M1", 6.0)]
