@@ -196,7 +196,7 @@ class Store:
             self._label_jump(jump)
             return
         mark = mark_for(event)
-        if mark is None or (mark.type != "M" and mark.sim_t > self._frame_t + FUTURE_MARK_S):
+        if mark is None or (mark.type != "M" and math.isfinite(self._frame_t) and mark.sim_t > self._frame_t + FUTURE_MARK_S):
             return
         self._place(PlacedMark(mark.sim_t + self.offset_s, mark.sim_t, self._number(mark.type), mark.text))
 

@@ -146,4 +146,4 @@ class ObserverPanel(Horizontal):
         for chart in self.charts.query(StripChart):
             if chart.region.overlaps(visible):  # charts scrolled out of view cost nothing
                 chart.redraw()
-        self.bar.refresh()
+        self.bar.update_view()

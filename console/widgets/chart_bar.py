@@ -44,6 +44,13 @@ class ChartBar(Widget):
         super().__init__(id=id)
         self.store = store
         self.view = view
+        self._lines = 1
+
+    def update_view(self) -> None:
+        """Repaint; lay the screen out again only when the legend gains or loses a line."""
+        lines = len(self.render().plain.splitlines())
+        self.refresh(layout=lines != self._lines)
+        self._lines = lines
 
     def render(self) -> Text:
         out = Text(no_wrap=True, overflow="ellipsis")

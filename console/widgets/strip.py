@@ -175,11 +175,17 @@ class StripChart(PlotextPlot):
         p.xlabel(self.readout or "s")
 
     def _marks(self, ref: float, top: float) -> None:
-        """The event marks in the window: a line and its label (M1, F2) at the top."""
+        """The event marks in the window: a line each, and its label (M1, F2) at the top where it
+        does not run into a newer one's (the legend under the charts lists them all)."""
         t0, t1 = self.view.span(self.store.chart_now)
-        for m in marks_in(self.store, t0, t1):
-            self.plt.vline(m.chart_t - ref, MARK_COLORS[m.label[0]])
-            self.plt.text(m.label, m.chart_t - ref, top, color=MARK_COLORS[m.label[0]], alignment="left")
+        per_col = (t1 - t0) / max(1, self.size.width - 8)  # seconds per character of the plot, about
+        taken = math.inf
+        for m in reversed(marks_in(self.store, t0, t1)):
+            color = MARK_COLORS[m.label[0]]
+            self.plt.vline(m.chart_t - ref, color)
+            if m.chart_t + (len(m.label) + 1) * per_col <= taken:
+                self.plt.text(m.label, m.chart_t - ref, top, color=color, alignment="left")
+                taken = m.chart_t
 
     def _title(self, full_ys: list[np.ndarray]) -> str:
         """The group's title and each channel's min..max over the window (FTE units)."""

@@ -99,6 +99,22 @@ def test_a_manoeuvre_mark_lies_at_its_start_and_marks_stay_in_time_order() -> No
     assert [(m.label, m.chart_t) for m in st.markers] == [("C1", 3.0), ("M1", 6.0)]
 
 
+def test_the_backlog_before_the_first_frame_is_marked_and_one_from_before_a_jump_is_not() -> None:
+    """Oracle: the console's connect sequence (console/app.py: the daemon's recent events are
+    merged, perhaps before the first frame): with no frame yet every event is this flight's;
+    once frames say t = 20 s, an event at 50 s belongs to a flight before a jump back: no mark."""
+    fired = {"kind": "failure", "t_s": 50.8, "data": {"what": "failure_active", "failure": {"id": "engine.1"}}}
+    st = Store()
+    st.set_catalogue(CATALOGUE, "instructor")
+    st.add_event(fired)
+    assert [(m.label, m.text, m.chart_t) for m in st.markers] == [("F1", "engine.1 fired", 50.8)]
+    st = Store()
+    st.set_catalogue(CATALOGUE, "instructor")
+    st.add_frame(frame(20.0))
+    st.add_event(fired)
+    assert not st.markers
+
+
 def test_garbage_is_ignored_or_shown_as_dashes() -> None:
     """Oracle: the bad-input rule: a malformed frame changes nothing; a non-number signal reads
     '----'; malformed catalogue entries are dropped, not crashed on."""
