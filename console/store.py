@@ -168,6 +168,11 @@ class Store:
         """Chart time of the newest frame (-inf before the first)."""
         return self._frame_t + self.offset_s
 
+    @property
+    def chart_oldest(self) -> float:
+        """Chart time of the oldest sample kept (-inf with none)."""
+        return float(self._t[(self._i - self._count) % self._n]) if self._count else -math.inf
+
     def offset_s_at(self, chart_t: float) -> float:
         """Chart time - simulated time at chart time ``chart_t`` (the offset changes at each jump)."""
         for at, offset in reversed(self._offsets):

@@ -99,27 +99,27 @@ class ObserverPanel(Horizontal):
         self._after_key()
 
     def action_chart_back(self) -> None:
-        self.view.scroll(-1, self.store.chart_now)
+        self.view.scroll(-1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     def action_chart_forward(self) -> None:
-        self.view.scroll(+1, self.store.chart_now)
+        self.view.scroll(+1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     def action_chart_zoom_in(self) -> None:
-        self.view.zoom(-1, self.store.chart_now)
+        self.view.zoom(-1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     def action_chart_zoom_out(self) -> None:
-        self.view.zoom(+1, self.store.chart_now)
+        self.view.zoom(+1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     def action_cursor_back(self) -> None:
-        self.view.move_cursor(-1, self.store.chart_now)
+        self.view.move_cursor(-1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     def action_cursor_forward(self) -> None:
-        self.view.move_cursor(+1, self.store.chart_now)
+        self.view.move_cursor(+1, self.store.chart_now, oldest=self.store.chart_oldest)
         self._after_key()
 
     # --- drawing --------------------------------------------------------------------------

@@ -63,26 +63,27 @@ class ChartView:
         else:
             self.go_live()
 
-    def scroll(self, direction: int, now: float) -> None:
+    def scroll(self, direction: int, now: float, *, oldest: float = -math.inf) -> None:
         """Back (-1) or forward (+1) a quarter window, pausing first; never past the newest data
-        nor before the history's start.  The cursor moves with the picture."""
+        nor before the oldest (``oldest``: chart time of the oldest sample).  The cursor moves
+        with the picture."""
         self.pause(now)
         if self.paused_at is None:
             return
-        end = self._clamp_end(self.end + direction * SCROLL_FRACTION * self.window_s, now)
+        end = self._clamp_end(self.end + direction * SCROLL_FRACTION * self.window_s, now, oldest)
         if self.cursor is not None:
             self.cursor += end - self.end
         self.end = end
 
-    def zoom(self, direction: int, now: float) -> None:
+    def zoom(self, direction: int, now: float, *, oldest: float = -math.inf) -> None:
         """A shorter (-1) or longer (+1) window from :data:`ZOOMS_S`.  Paused, the cursor keeps its
         place on the screen (its fraction of the window): the FTE zooms on what the cursor is on."""
         shorter = [w for w in ZOOMS_S if w < self.window_s - 1e-9]
         longer = [w for w in ZOOMS_S if w > self.window_s + 1e-9]
         new = (shorter[-1] if shorter else ZOOMS_S[0]) if direction < 0 else (longer[0] if longer else ZOOMS_S[-1])
         if self.paused_at is not None and self.cursor is not None:
-            self.end = self._clamp_end(self.cursor + (self.end - self.cursor) * new / self.window_s, now, window=new)
-            self.cursor = min(max(self.cursor, self.end - new), self.end)
+            self.end = self._clamp_end(self.cursor + (self.end - self.cursor) * new / self.window_s, now, oldest, window=new)
+            self.cursor = min(max(self.cursor, self.end - new, oldest), self.end)
         self.window_s = new
 
     def set_window(self, window_s: float) -> None:
@@ -90,19 +91,21 @@ class ChartView:
         if self.cursor is not None:
             self.cursor = min(max(self.cursor, self.end - window_s), self.end)
 
-    def move_cursor(self, direction: int, now: float) -> None:
+    def move_cursor(self, direction: int, now: float, *, oldest: float = -math.inf) -> None:
         """The cursor back (-1) or forward (+1) a fiftieth of the window, pausing first; at an
-        edge the picture scrolls along with it."""
+        edge the picture scrolls along with it; it stops at the oldest and the newest sample."""
         self.pause(now)
         if self.cursor is None:
             return
         self.cursor += direction * self.window_s / CURSOR_STEPS
         if self.cursor > self.end:
-            self.end = self._clamp_end(self.cursor, now)
+            self.end = self._clamp_end(self.cursor, now, oldest)
         elif self.cursor < self.end - self.window_s:
-            self.end = self._clamp_end(self.cursor + self.window_s, now)
-        self.cursor = min(max(self.cursor, self.end - self.window_s), self.end)
+            self.end = self._clamp_end(self.cursor + self.window_s, now, oldest)
+        self.cursor = min(max(self.cursor, self.end - self.window_s, oldest), self.end, now)
 
-    def _clamp_end(self, end: float, now: float, *, window: float | None = None) -> float:
-        oldest = now - HISTORY_S
-        return min(now, max(end, oldest + (window or self.window_s)))
+    def _clamp_end(self, end: float, now: float, oldest: float, *, window: float | None = None) -> float:
+        """The right edge within the history: not past ``now``, nor so far back that the window
+        starts before the oldest sample (or before the 10 minutes kept)."""
+        first = max(oldest, now - HISTORY_S)
+        return min(now, max(end, first + (window or self.window_s)))

@@ -180,3 +180,15 @@ def test_a_range_between_two_coarse_ticks_gets_a_finer_step() -> None:
     says nothing, so the step halves to 50: 50, 100, 150."""
     assert ticks(41.6, 193.6, target=2) == [50.0, 100.0, 150.0]
     assert ticks(5.0, 5.0) == [] and ticks(0.0, math.nan) == []
+
+
+def test_scroll_and_cursor_stop_at_the_oldest_sample() -> None:
+    """Oracle: by hand: 7 s of history (chart 74..81 s) in a 60 s window paused at 81: the picture
+    cannot scroll back (the window would start before the data: the edge stays at 81), and the
+    cursor, 8 steps of 1.2 s back (9.6 s), stops at the oldest sample, 74."""
+    v = ChartView(window_s=60.0)
+    v.scroll(-1, 81.0, oldest=74.0)
+    assert v.span(81.0) == (21.0, 81.0)
+    for _ in range(8):
+        v.move_cursor(-1, 81.0, oldest=74.0)
+    assert v.cursor == 74.0

@@ -60,6 +60,7 @@ def test_the_history_goes_on_across_a_reset_with_a_mark_at_the_jump() -> None:
     assert st.markers[-1].chart_t == pytest.approx(10.0) and st.markers[1].chart_t == 8.0
     assert st.offset_s_at(9.0) == 0.0 and st.offset_s_at(12.0) == pytest.approx(10.0)
     assert len(st.recent(["alt_msl_m"], 600.0).t) == 50  # the trend looks only after the jump
+    assert st.chart_oldest == 0.0
 
 
 def test_a_recall_event_after_its_jump_names_it_and_later_marks_follow_the_offset() -> None:
