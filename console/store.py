@@ -9,7 +9,9 @@ after a jump side by side, with a J mark at the jump, instead of starting again 
 from __future__ import annotations
 
 import math
+import time
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,6 +28,9 @@ SAMPLE_HZ = 10.0
 JUMP_MATCH_S = 3.0
 """A reset or recall command and the time jump it caused are one mark when they come within this
 (chart time) of each other, in either order (the reply, the event and the next frame race)."""
+LIVE_EVENT_S = 30.0
+"""A reset or recall event older than this (wall clock) is history merged on connect, not the
+jump about to come: it names no jump.  Loose, for a daemon on another host with its own clock."""
 FUTURE_MARK_S = 1.0
 """An event later than the newest frame by more than this belongs to a flight before a jump back
 (a backlog after a reconnect): it gets no mark (it would land in the wrong place)."""
@@ -69,6 +74,8 @@ class Store:
     frames: int = 0
     offset_s: float = 0.0
     """Chart time - simulated time: the sum of the jumps back so far."""
+    clock: Callable[[], float] = time.time
+    """Wall clock (to tell a live reset event from one of the backlog)."""
 
     def __post_init__(self) -> None:
         self._n = int(HISTORY_S * SAMPLE_HZ) + 1
@@ -198,7 +205,9 @@ class Store:
         data = mapping(event.get("data"))
         jump = JUMP_COMMANDS.get(str(data.get("command"))) if event.get("kind") == "command" else None
         if jump is not None:
-            self._label_jump(jump)
+            wall = finite(event.get("wall_s"))
+            if wall is None or abs(self.clock() - wall) < LIVE_EVENT_S:
+                self._label_jump(jump)
             return
         mark = mark_for(event)
         if mark is None or (mark.type != "M" and math.isfinite(self._frame_t) and mark.sim_t > self._frame_t + FUTURE_MARK_S):

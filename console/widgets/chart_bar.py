@@ -54,10 +54,11 @@ class ChartBar(Widget):
 
     def render(self) -> Text:
         out = Text(no_wrap=True, overflow="ellipsis")
-        out.append(state_text(self.view, self.store), "bold" if not self.view.live else "dim")
+        width = max(10, self.size.width - 2)
+        state = state_text(self.view, self.store)
+        out.append(state if len(state) <= width else state[: width - 1] + "…", "bold" if not self.view.live else "dim")
         t0, t1 = self.view.span(self.store.chart_now)
         marks = [m for m in self.store.markers if t0 <= m.chart_t <= t1]
-        width = max(10, self.size.width - 2)
         lines: list[list[PlacedMark]] = [[]]
         used = 0
         for m, item in reversed(list(zip(marks, legend_items(marks)))):  # the newest first
@@ -72,7 +73,6 @@ class ChartBar(Widget):
             if not line:
                 continue
             out.append("\n")
-            for m, item in zip(line, legend_items(line)):
-                out.append(item, MARK_STYLES.get(m.label[0], ""))
-                out.append("  ")
+            for k, (m, item) in enumerate(zip(line, legend_items(line))):
+                out.append(("  " if k else "") + item[:width], MARK_STYLES.get(m.label[0], ""))
         return out

@@ -116,6 +116,23 @@ def test_the_backlog_before_the_first_frame_is_marked_and_one_from_before_a_jump
     assert not st.markers
 
 
+def test_a_recall_from_the_backlog_names_no_jump() -> None:
+    """Oracle: by hand: a console connecting at wall time 1000 s is sent a recall made at 900 s
+    (more than LIVE_EVENT_S = 30 s before): the flight it sees has no jump, so no J mark, even
+    3 s of flight later; a recall sent at 999 s that puts no time back is marked where it came."""
+    st = Store(clock=lambda: 1000.0)
+    st.set_catalogue(CATALOGUE, "instructor")
+    st.add_frame(frame(100.0))
+    st.add_event({"t_s": 36.0, "wall_s": 900.0, "kind": "command", "data": {"command": "snapshot_recall"}})
+    for k in range(1, 50):
+        st.add_frame(frame(100.0 + k / 10.0))
+    assert not st.markers
+    st.add_event({"t_s": 104.9, "wall_s": 999.0, "kind": "command", "data": {"command": "snapshot_recall"}})
+    for k in range(50, 90):
+        st.add_frame(frame(100.0 + k / 10.0))
+    assert [(m.label, m.text, m.chart_t) for m in st.markers] == [("J1", "recall", pytest.approx(104.9))]
+
+
 def test_garbage_is_ignored_or_shown_as_dashes() -> None:
     """Oracle: the bad-input rule: a malformed frame changes nothing; a non-number signal reads
     '----'; malformed catalogue entries are dropped, not crashed on."""
