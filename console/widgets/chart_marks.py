@@ -15,15 +15,7 @@ from typing import Any, Literal
 from console.values import mapping, number
 
 MarkType = Literal["M", "F", "C", "A", "J"]
-MARK_TYPES: dict[MarkType, str] = {
-    "M": "manoeuvre",
-    "F": "failure",
-    "C": "command",
-    "A": "alarm or limit",
-    "J": "time jump (reset, recall)",
-}
-"""Mark letter -> what it stands for (the legend's key)."""
-
+"""Manoeuvre, failure (fired, ended), command, alarm or limit, time jump (reset, recall)."""
 UNMARKED_COMMANDS = frozenset({"snapshot_save", "record_start", "record_stop", "time_scale", "note", "step", "manoeuvre"})
 """Commands that do not change the flight (no mark); a manoeuvre gets its own (M) mark where
 the input starts, not where it was commanded."""

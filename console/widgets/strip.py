@@ -89,6 +89,21 @@ def _fmt(q: Quantity, v: float) -> str:
     return f"{v:.{q.decimals}f}"
 
 
+def _fit_title(title: str, parts: list[str], width: int) -> str:
+    """The title and the min..max parts in ``width`` characters: whole if it fits, else the parts
+    with the unit alone (``CAS 250..252  TAS 262..265 (kt)``: the channel names say what it is),
+    else the title with as many parts as fit."""
+    full = "  ".join([title, *parts])
+    unit = title[title.rfind(" (") :] if title.endswith(")") and " (" in title else ""
+    if len(full) <= width or not parts:
+        return full[:width]
+    if len(parts) > 1 and len("  ".join(parts) + unit) <= width:
+        return "  ".join(parts) + unit
+    while parts and len("  ".join([title, *parts])) > width:
+        parts = parts[:-1]
+    return "  ".join([title, *parts])[:width]
+
+
 class StripChart(PlotextPlot):
     def __init__(self, store: Store, group: Group, view: ChartView) -> None:
         super().__init__()
@@ -196,12 +211,7 @@ class StripChart(PlotextPlot):
                 rng = f"{_fmt(q, float(ok.min()))}..{_fmt(q, float(ok.max()))}"
                 parts.append(f"{q.name} {rng}" if len(self.quantities) > 1 else f"min..max {rng}")
         width = max(8, self.size.width - 6)  # plotext drops a title wider than its plot
-        title = self.group.title
-        if parts and len(title) + 2 + len("  ".join(parts)) > width:
-            title = title.split(" (")[0] if "(" in title else title
-        while parts and len(title) + 2 + len("  ".join(parts)) > width:
-            parts.pop()
-        return (f"{title}  " + "  ".join(parts) if parts else title)[:width]
+        return _fit_title(self.group.title, parts, width)
 
     def _cursor(self, full: Trace, full_ys: list[np.ndarray], ref: float, lo: float, hi: float) -> str:
         """While paused: the cursor line and the value of each channel at it (the nearest sample)."""

@@ -192,3 +192,14 @@ def test_scroll_and_cursor_stop_at_the_oldest_sample() -> None:
     for _ in range(8):
         v.move_cursor(-1, 81.0, oldest=74.0)
     assert v.cursor == 74.0
+
+
+def test_a_title_too_wide_keeps_the_ranges_and_the_unit() -> None:
+    """Oracle: by hand: plotext drops a title wider than the plot, so the title gives way first
+    (the channel names and the unit say what is plotted), then the last ranges."""
+    from console.widgets.strip import _fit_title
+
+    parts = ["CAS 250.0..252.0", "TAS 262.0..265.0"]
+    assert _fit_title("Speeds (kt)", parts, 60) == "Speeds (kt)  CAS 250.0..252.0  TAS 262.0..265.0"
+    assert _fit_title("Airspeed / ground speed (kt)", parts, 40) == "CAS 250.0..252.0  TAS 262.0..265.0 (kt)"
+    assert _fit_title("Altitude (ft)", ["min..max 8000..8100"], 25) == "Altitude (ft)"

@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import math
 import re
+import time
 from typing import Any
 
 import numpy as np
 
 from console.app import ConsoleApp
 from console.dialogs import ChannelsDialog
-from console.messages import FrameArrived
+from console.messages import DaemonMessage, FrameArrived
 from console.units import Q
 from console.widgets.readouts import OBSERVER_READOUTS
 from console.widgets.strip import StripChart
@@ -126,25 +127,53 @@ async def test_heading_through_north_reads_0_to_360_and_roll_through_180_stays_i
         assert "0┤" in heading or "360┤" in heading  # north is on the axis, one continuous scale
 
 
-async def test_a_jump_back_keeps_the_history_and_is_marked() -> None:
-    """Oracle: the issue: a recall (the time goes back to 10 s) keeps the charts' history: every
-    sample before the jump is still there, the chart time goes on, and the legend lists J1."""
+def _command_event(command: str, t: float) -> DaemonMessage:
+    """The event another client's command makes (ftelab/daemon/app.py), sent to every console."""
+    return DaemonMessage(
+        {
+            "type": "event", "t_s": t, "wall_s": time.time(), "kind": "command",
+            "message": f"{command} applied (other@uid 1)", "data": {"command": command, "args": {}, "client": "other@uid 1"},
+        }
+    )  # fmt: skip
+
+
+async def _fly(pilot: Any, frames: list[dict[str, Any]]) -> None:
+    """The frames into the store as the link does (posted frames are coalesced: a newer one
+    replaces one not yet handled), the last one posted."""
+    app = pilot.app
+    for f in frames[:-1]:
+        app.store.add_frame(f)
+    app.post_message(FrameArrived(frames[-1]))
+    await until(pilot, lambda: (app.store.latest or {}).get("t_s") == frames[-1]["t_s"], "the frames")
+
+
+async def test_a_recall_and_a_reset_from_another_client_keep_the_history_and_are_marked() -> None:
+    """Oracle: the issue: recall and reset wipe nothing: every sample before the jump is still
+    there and the chart time goes on.  Another client's recall (its event before the frames that
+    go back to 10 s) and then its reset (the frames back to 0 s before its event) are named in
+    the legend, J1 recall and J2 reset, and drawn on the charts."""
     async with _app().run_test(size=(160, 48)) as pilot:
         app = pilot.app
         await settle(pilot)
         n_before = len(app.store.between(["alt_msl_m"], -math.inf, math.inf).t)
         last = app.link.stream["frames"][-1]
-        frames = [{**last, "t_s": t, "signals": dict(last["signals"], t_s=t)} for t in (10.0 + 0.1 * k for k in range(20))]
-        for f in frames[:-1]:  # as the link does: posted frames are coalesced (a newer replaces one not yet handled)
-            app.store.add_frame(f)
-        app.post_message(FrameArrived(frames[-1]))
-        await until(pilot, lambda: (app.store.latest or {}).get("t_s") == 10.0 + 0.1 * 19, "the frames after the jump")
+
+        def frames(t0: float) -> list[dict[str, Any]]:
+            return [{**last, "t_s": t, "signals": dict(last["signals"], t_s=t)} for t in (t0 + 0.1 * k for k in range(20))]
+
+        app.post_message(_command_event("snapshot_recall", 10.0))
+        await pilot.pause()
+        await _fly(pilot, frames(10.0))
+        await _fly(pilot, frames(0.0))
+        app.post_message(_command_event("reset", 0.1))
+        await until(pilot, lambda: len(app.store.markers) and app.store.markers[-1].text == "reset", "the reset event")
         trace = app.store.between(["alt_msl_m"], -math.inf, math.inf)
-        assert len(trace.t) == n_before + 20 and np.all(np.diff(trace.t) > 0)
+        assert len(trace.t) == n_before + 40 and np.all(np.diff(trace.t) > 0)
         app.observer_panel.redraw_charts()
         await pilot.pause()
-        assert "J1 time jump" in app.observer_panel.bar.render().plain
-        assert "J1" in _plain(_chart(app, "alt"))
+        legend = app.observer_panel.bar.render().plain
+        assert "J1 recall @ 10.0 s" in legend and "J2 reset @ 0.0 s" in legend, legend
+        assert "J2" in _plain(_chart(app, "alt"))
 
 
 async def test_any_signal_can_be_chosen_and_is_plotted_in_fte_units() -> None:
