@@ -67,19 +67,23 @@ _TIME_SCALE_KEYS = (
 """(key, direction, label, help, display) of the time-scale keys (``action_time_scale``)."""
 
 
-def _chart(key: str, name: str, label: str, help: str, *, display: str | None = None, footer: bool = True) -> Key:
-    """A strip-chart key of the Observer screen: it only changes the picture, so observers have it too."""
+def _chart(key: str, name: str, label: str, help: str, *, display: str | None = None, footer: bool = False) -> Key:
+    """A strip-chart key of the Observer screen: it only changes the picture, so observers have it
+    too.  Out of the footer but for pause (the line under the charts lists them; at 80 columns the
+    footer has no room to spare)."""
     return replace(_panel(key, name, label, help, screens=OBSERVER, instructor=False), display=display, footer=footer)
 
 
 CHART_KEYS: tuple[Key, ...] = (
-    _chart("h", "chart_pause", "Pause", "strip charts: pause the picture (the flight goes on), or back to live"),
+    _chart("h", "chart_pause", "Pause", "strip charts: pause the picture (the flight goes on), or back to live", footer=True),
     _chart("left_square_bracket", "chart_back", "Back", "strip charts: scroll back a quarter window (pauses)", display="["),
-    _chart("right_square_bracket", "chart_forward", "Fwd", "strip charts: scroll forward a quarter window", display="]", footer=False),
+    _chart("right_square_bracket", "chart_forward", "Forward", "strip charts: scroll forward a quarter window", display="]"),
     _chart("z", "chart_zoom_in", "Zoom in", "strip charts: a shorter window (10 s .. 10 min)"),
-    _chart("Z", "chart_zoom_out", "Zoom out", "strip charts: a longer window", footer=False),
-    _chart("less_than_sign", "cursor_back", "Cursor", "strip charts: cursor back, with every channel's value at it (pauses)", display="<"),
-    _chart("greater_than_sign", "cursor_forward", "Cursor fwd", "strip charts: cursor forward", display=">", footer=False),
+    _chart("Z", "chart_zoom_out", "Zoom out", "strip charts: a longer window"),
+    _chart(
+        "less_than_sign", "cursor_back", "Cursor back", "strip charts: cursor back, with every channel's value at it (pauses)", display="<"
+    ),
+    _chart("greater_than_sign", "cursor_forward", "Cursor fwd", "strip charts: cursor forward", display=">"),
     _chart("end", "chart_live", "Live", "strip charts: back to live (the last window, moving on)"),
 )
 """The Observer's strip-chart keys (``ObserverPanel.action_<name>``)."""

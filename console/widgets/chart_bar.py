@@ -27,7 +27,7 @@ def state_text(view: ChartView, store: Store) -> str:
     cursor = ""
     if view.cursor is not None:
         cursor = f", cursor {view.cursor - ref:+.1f} s"
-    return f"PAUSED at t {sim_ref:.1f} s, {window_label(view.window_s)} window{where}{cursor}   end live"
+    return f"PAUSED at t {sim_ref:.1f} s, {window_label(view.window_s)} window{where}{cursor}   end live  [ ] scroll  < > cursor"
 
 
 def legend_items(marks: list[PlacedMark]) -> list[str]:
