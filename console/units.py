@@ -103,7 +103,7 @@ Q: dict[str, Quantity] = {
         Quantity("tas_mps", "TAS", "kt"),
         Quantity("eas_mps", "EAS", "kt"),
         Quantity("gs_mps", "Ground speed", "kt", short="GS"),
-        Quantity("mach", "Mach", "", 3),
+        Quantity("mach", "Mach", "", 3, trend_per_s=0.001),
         Quantity("qbar_pa", "Dynamic pressure", "psf", 1, short="qbar"),
         Quantity("vs_mps", "Vert. speed", "fpm", 0, short="V/S"),
         Quantity("theta_rad", "Pitch", "deg", 2),

@@ -186,7 +186,7 @@ class StripChart(PlotextPlot):
             p.ylim(lo, hi)
             self._marks(ref, hi)
         p.title(self._title(full_ys))
-        self.readout = self._cursor(full, full_ys, ref, lo, hi)
+        self.readout = self._cursor(full, full_ys, ref)
         p.xlabel(self.readout or "s")
 
     def _marks(self, ref: float, top: float) -> None:
@@ -213,7 +213,7 @@ class StripChart(PlotextPlot):
         width = max(8, self.size.width - 6)  # plotext drops a title wider than its plot
         return _fit_title(self.group.title, parts, width)
 
-    def _cursor(self, full: Trace, full_ys: list[np.ndarray], ref: float, lo: float, hi: float) -> str:
+    def _cursor(self, full: Trace, full_ys: list[np.ndarray], ref: float) -> str:
         """While paused: the cursor line and the value of each channel at it (the nearest sample)."""
         cursor = self.view.cursor
         if cursor is None or not full.t.size:
