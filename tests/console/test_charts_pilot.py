@@ -10,6 +10,7 @@ import time
 from typing import Any
 
 import numpy as np
+import pytest
 
 from console.app import ConsoleApp
 from console.dialogs import ChannelsDialog
@@ -54,7 +55,8 @@ def _later_frames(app: ConsoleApp, seconds: float, **signals_deg: float) -> list
 async def test_pause_cursor_zoom_scroll_and_back_to_live() -> None:
     """Oracle: the recorded frames themselves: the cursor's read-out names a sample time and the
     altitude there, which must be the recorded frame's at that time in ft (/ 0.3048); a zoom from
-    2 min is 1 min and back; a scroll is a quarter window; ``end`` is live again."""
+    2 min is 1 min and back; a scroll is a quarter window, and none goes before the 40 s
+    recorded; ``end`` is live again."""
     async with _app().run_test(size=(160, 48)) as pilot:
         app = pilot.app
         await settle(pilot)
@@ -78,8 +80,15 @@ async def test_pause_cursor_zoom_scroll_and_back_to_live() -> None:
         await pilot.press("Z")
         assert view.window_s == 120.0
         end = view.end
+        await pilot.press("left_square_bracket")  # 40 s recorded: a 2-min window cannot go back
+        assert view.end == end
+        await pilot.press("z", "z", "z", "z")
+        assert view.window_s == 10.0
+        end = view.end
         await pilot.press("left_square_bracket")
-        assert view.end == end - 30.0
+        assert view.end == pytest.approx(end - 2.5)  # a quarter of 10 s
+        await pilot.press("right_square_bracket")
+        assert view.end == pytest.approx(end)
         await pilot.press("end")
         assert view.live and _chart(app, "alt").readout == "" and "LIVE" in app.observer_panel.bar.render().plain
 
