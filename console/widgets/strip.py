@@ -185,7 +185,7 @@ class StripChart(PlotextPlot):
         if math.isfinite(lo):
             p.ylim(lo, hi)
             self._marks(ref, hi)
-        p.title(self._title(full_ys))
+        p.title(self._title(full_ys, whole_turn=not continuous))
         self.readout = self._cursor(full, full_ys, ref)
         p.xlabel(self.readout or "s")
 
@@ -202,13 +202,17 @@ class StripChart(PlotextPlot):
                 self.plt.text(m.label, m.chart_t - ref, top, color=color, alignment="left")
                 taken = m.chart_t
 
-    def _title(self, full_ys: list[np.ndarray]) -> str:
-        """The group's title and each channel's min..max over the window (FTE units)."""
+    def _title(self, full_ys: list[np.ndarray], *, whole_turn: bool = False) -> str:
+        """The group's title and each channel's min..max over the window (FTE units; an angle's
+        unwrapped, so a heading through north reads 350.0..10.0; one that went all the way round
+        reads ``full turn``)."""
         parts = []
         for q, y in zip(self.quantities, full_ys):
             ok = y[np.isfinite(y)]
             if ok.size:
                 rng = f"{_fmt(q, float(ok.min()))}..{_fmt(q, float(ok.max()))}"
+                if whole_turn and float(ok.max() - ok.min()) >= 360.0:
+                    rng = "full turn"
                 parts.append(f"{q.name} {rng}" if len(self.quantities) > 1 else f"min..max {rng}")
         width = max(8, self.size.width - 6)  # plotext drops a title wider than its plot
         return _fit_title(self.group.title, parts, width)

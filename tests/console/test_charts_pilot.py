@@ -24,9 +24,9 @@ from tests.console.test_snapshots import settle, until
 FT_PER_M = 1.0 / 0.3048
 
 
-def _app() -> ConsoleApp:
-    app = ConsoleApp()
-    app.link = RecordedLink(app)
+def _app(role: str = "instructor") -> ConsoleApp:
+    app = ConsoleApp(observer=role == "observer")
+    app.link = RecordedLink(app, role=role)
     return app
 
 
@@ -95,12 +95,14 @@ async def test_pause_cursor_zoom_scroll_and_back_to_live() -> None:
 
 async def test_the_paused_picture_stays_while_frames_come_and_the_keys_are_the_observers() -> None:
     """Oracle: the issue: pause freezes the charts' picture while the flight goes on (the store
-    takes the new frames); live, the same frames move the picture.  The chart keys do nothing on
-    another screen."""
-    async with _app().run_test(size=(160, 48)) as pilot:
+    takes the new frames); live, the same frames move the picture.  The chart keys change only the
+    picture, so an observer console has them; they do nothing on another screen."""
+    async with _app("observer").run_test(size=(160, 48)) as pilot:
         app = pilot.app
         await settle(pilot)
+        assert app.store.role == "observer"
         await pilot.press("h")
+        assert not app.observer_panel.view.live
         chart = _chart(app, "alt")
         chart.redraw()
         before = _plain(chart)
