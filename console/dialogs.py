@@ -187,7 +187,7 @@ class ChannelsDialog(_Dialog[list[str]]):
 
     BINDINGS = [*CANCEL, Binding("enter", "apply", "Apply", priority=True)]
     DEFAULT_CSS = """
-    ChannelsDialog SelectionList { height: auto; max-height: 70vh; }
+    ChannelsDialog SelectionList { width: 64; height: auto; max-height: 70vh; }
     """
 
     def __init__(self, channels: list[tuple[str, str]], selected: set[str]) -> None:

@@ -77,9 +77,12 @@ class ObserverPanel(Horizontal):
         return out
 
     async def set_groups(self, keys: list[str]) -> None:
-        """Plot these channels: the groups in their usual order, then the single signals as chosen."""
+        """Plot these channels: the groups in their usual order, then the single signals in the
+        catalogue's (engine 1 before engine 2, whatever order they were ticked in)."""
         fixed = [g.key for g in GROUPS if g.key in keys]
-        self.groups = fixed + [k for k in keys if k not in fixed and group_for(k) is not None]
+        order = {SIGNAL_PREFIX + n: i for i, n in enumerate(self.store.signals)}
+        singles = sorted((k for k in keys if k not in fixed and group_for(k) is not None), key=lambda k: order.get(k, len(order)))
+        self.groups = fixed + singles
         charts = self.charts
         await charts.remove_children()
         await charts.mount_all(self._make_charts())

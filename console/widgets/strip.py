@@ -84,8 +84,9 @@ def _runs(y: np.ndarray, breaks: np.ndarray) -> list[slice]:
 def _fmt(q: Quantity, v: float) -> str:
     if not math.isfinite(v):
         return "----"
-    if q.wrap_lo is not None:  # rounded first: -0.01 deg of heading reads 0.0, not 360.0
-        v = (round(v, q.decimals) - q.wrap_lo) % 360.0 + q.wrap_lo
+    v = round(v, q.decimals) + 0.0  # rounded first: -0.001 reads 0.00, not -0.00; a heading of -0.01 reads 0.0, not 360.0
+    if q.wrap_lo is not None:
+        v = (v - q.wrap_lo) % 360.0 + q.wrap_lo
     return f"{v:.{q.decimals}f}"
 
 

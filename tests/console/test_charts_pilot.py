@@ -189,8 +189,8 @@ async def test_a_recall_and_a_reset_from_another_client_keep_the_history_and_are
 
 async def test_any_signal_can_be_chosen_and_is_plotted_in_fte_units() -> None:
     """Oracle: the catalogue of the recording lists thrust_1_n (N) and q_radps (rad/s); the dialog
-    offers them; chosen, the thrust chart says lbf, and its max over the window is the recorded
-    maximum / 4.4482216152605 (1 lbf in N)."""
+    offers them; chosen, they come after the groups in the catalogue's order, the thrust chart says
+    lbf, and its max over the window is the recorded maximum / 4.4482216152605 (1 lbf in N)."""
     async with _app().run_test(size=(160, 48)) as pilot:
         app = pilot.app
         await settle(pilot)
@@ -200,8 +200,11 @@ async def test_any_signal_can_be_chosen_and_is_plotted_in_fte_units() -> None:
         keys = [options.get_option_at_index(i).value for i in range(options.option_count)]
         assert "signal:thrust_1_n" in keys and "signal:q_radps" in keys and "alt" in keys
         options.select("signal:thrust_1_n")
+        options.select("signal:q_radps")  # ticked after the thrust: plotted before it, in the catalogue's order
         await pilot.press("enter")
         await until(pilot, lambda: any(c.group.key == "signal:thrust_1_n" for c in app.observer_panel.query(StripChart)), "the chart")
+        keys = [c.group.key for c in app.observer_panel.query(StripChart)]
+        assert keys[-2:] == ["signal:q_radps", "signal:thrust_1_n"] and keys[0] == "alt"
         chart = _chart(app, "signal:thrust_1_n")
         chart.redraw()
         text = _plain(chart)
