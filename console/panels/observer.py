@@ -61,8 +61,10 @@ class ObserverPanel(Horizontal):
 
     # --- choices --------------------------------------------------------------------------
     def cycle_window(self) -> float:
-        i = WINDOWS_S.index(self.view.window_s) if self.view.window_s in WINDOWS_S else 0
-        self.view.set_window(WINDOWS_S[(i + 1) % len(WINDOWS_S)])
+        """The next longer of WINDOWS_S (after the longest, the shortest again; from a zoomed window,
+        the next longer one)."""
+        longer = [w for w in WINDOWS_S if w > self.view.window_s + 1e-9]
+        self.view.set_window(longer[0] if longer else WINDOWS_S[0])
         self.redraw_charts()
         return self.view.window_s
 

@@ -91,6 +91,8 @@ async def test_pause_cursor_zoom_scroll_and_back_to_live() -> None:
         assert view.end == pytest.approx(end)
         await pilot.press("end")
         assert view.live and _chart(app, "alt").readout == "" and "LIVE" in app.observer_panel.bar.render().plain
+        await pilot.press("w")  # the global window key goes on from the zoomed 10 s: 30 s
+        assert view.window_s == 30.0 and "last 30 s" in app.observer_panel.bar.render().plain
 
 
 async def test_the_paused_picture_stays_while_frames_come_and_the_keys_are_the_observers() -> None:
