@@ -42,7 +42,7 @@ from console.widgets.envelope import CgEnvelope
 from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
-from console.widgets.strip import GROUP_BY_KEY, GROUPS, window_label
+from console.widgets.strip import group_for, window_label
 from console.widgets.views import AircraftViews
 from console.workers import start
 from ftelab.client import ClientError, CommandError
@@ -474,7 +474,8 @@ class ConsoleApp(App[None]):
 
     def _plotted_signals(self) -> list[str]:
         """The signals the strip charts plot now, in their order."""
-        return list(dict.fromkeys(s for g in self.observer_panel.groups for s in GROUP_BY_KEY[g].signals))
+        groups = (group_for(k) for k in self.observer_panel.groups)
+        return list(dict.fromkeys(s for g in groups if g is not None for s in g.signals))
 
     def action_note(self) -> None:
         def add(args: dict[str, Any] | None) -> None:
@@ -492,8 +493,9 @@ class ConsoleApp(App[None]):
             if tab == "observer":
                 panel = self.observer_panel
                 names = self._plotted_signals()
-                t, cols = self.store.history(names, panel.window_s, 1_000_000)
-                paths.append(export.new_file(export.export_dir(), stem, ".csv", export.charts_csv(t, cols, names)))
+                t0, t1 = panel.view.span(self.store.chart_now)  # what the charts show: live, paused or scrolled
+                trace = self.store.between(names, t0, t1)
+                paths.append(export.new_file(export.export_dir(), stem, ".csv", export.charts_csv(trace.sim_t, trace.cols, names)))
         except OSError as exc:
             self.notify(f"{exc}", title="Export failed", severity="error", timeout=10)
             return
@@ -535,7 +537,7 @@ class ConsoleApp(App[None]):
             if keys:
                 await panel.set_groups(keys)
 
-        self.push_screen(ChannelsDialog([(g.key, g.title) for g in GROUPS], set(panel.groups)), chosen)
+        self.push_screen(ChannelsDialog(panel.channel_choices(), set(panel.groups)), chosen)
 
     def action_acknowledge(self) -> None:
         self.store.acknowledge()

@@ -56,7 +56,8 @@ def column_name(signal: str) -> str:
 
 
 def charts_csv(t: np.ndarray, columns: dict[str, np.ndarray], signals: Sequence[str]) -> str:
-    """The charts' samples as CSV: sim time (s), then each signal in its display unit (NaN: empty)."""
+    """The charts' samples as CSV: sim time (s; it goes back where a reset or recall is in the
+    window), then each signal in its display unit (NaN: empty)."""
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
     names = [s for s in signals if s in columns]
@@ -72,5 +73,5 @@ def _shown(signal: str, si: np.ndarray) -> np.ndarray:
     q = Q.get(signal)
     if q is None:
         return si
-    v = si * q.factor
-    return np.mod(v, 360.0) if q.wrap360 else v
+    v = si * q.factor + q.offset
+    return v if q.wrap_lo is None else np.mod(v - q.wrap_lo, 360.0) + q.wrap_lo
