@@ -273,10 +273,15 @@ class ConsoleApp(App[None]):
         else:  # older than the newest shown (an alarm sent again on connect): the log stays in time order
             self.events_panel.rewrite(list(self.store.events))
         kind = event.get("kind")
+        data = mapping(event.get("data"))
         if kind == "failure":
             self.failures_panel.poll()
         elif kind in WEATHER_EVENTS:
-            self.environment_panel.on_weather_changed()
+            self.environment_panel.on_daemon_changed(str(event.get("message") or kind))
+        elif kind == "command" and data.get("command") in {"reset", "snapshot_recall", "loading", "weather", "weather_preset", "trim"}:
+            reason = f"{data['command']} by {data.get('client') or 'a client'}"  # whoever sent it: the forms show the daemon's state
+            self.loading_panel.on_daemon_changed(reason)
+            self.environment_panel.on_daemon_changed(reason)
 
     def _log_local(self, kind: str, text: str) -> None:
         latest = self.store.latest or {}

@@ -27,3 +27,15 @@ def field_text(node: DOMNode, ident: str) -> str:
     another widget)."""
     w = node.query_one(f"#{ident}")
     return str(w.value) if isinstance(w, (Input, Select)) else ""
+
+
+READ_ONLY_NOTE = "observer: read-only"
+"""What a form or dialog of an observer's console says about itself (its fields take no edits)."""
+
+
+def read_only(app: object) -> bool:
+    """Whether the console ``app`` is an observer's (the role the daemon granted, in its store):
+    then its forms and dialogs show values and take no edits, since nothing they would send can
+    change the flight."""
+    store = getattr(app, "store", None)
+    return getattr(store, "role", "instructor") != "instructor"

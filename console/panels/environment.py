@@ -6,11 +6,18 @@ screen says "MODIFIED, not applied", and each edit asks the daemon for a preview
 in one ``weather`` command, ``ctrl+r`` goes back to the daemon's weather.  Presets, a 1-cosine gust
 and a storm cell are one key each (``console.keys``).  Everything the form knows about ranges and
 choices comes from the daemon's weather catalogue.
+
+The daemon's weather can change under the form (a reset, a recall, a preset, another console):
+:meth:`EnvironmentPanel.on_daemon_changed` reads it again and refills the form, unless edits are
+staged: those are kept, and the strip says that the daemon's weather changed and how to take it
+(``ctrl+r``); "Now in the daemon" always shows the daemon's weather.
 """
 
 from __future__ import annotations
 
+import asyncio
 import functools
+import logging
 from typing import Any, Iterator
 
 from rich.text import Text
@@ -20,6 +27,7 @@ from textual.timer import Timer
 from textual.widgets import Button, Input, Select, Static
 
 from console.dialogs import ChoiceDialog, ConfirmDialog, NameDialog
+from console.forms import READ_ONLY_NOTE, read_only
 from console.host import Console
 from console.panels import weather_form as wf
 from console.panels.environment_form import WeatherForm
@@ -29,6 +37,8 @@ from console.units import parse_number
 from console.values import finite
 from console.workers import start
 from ftelab.client import ClientError, CommandError
+
+log = logging.getLogger(__name__)
 
 PREVIEW_DELAY_S = 0.3
 
@@ -67,9 +77,13 @@ class EnvironmentPanel(WeatherForm):
         self._filled: wf.FormValues | None = None
         self.check: tuple[str, str] = ("", "")
         """(``ok`` | ``error`` | ``busy`` | ``refused``, text): the last check of the staged form."""
-        self.changed_meanwhile = False
+        self.changed_meanwhile = ""
+        """Why the daemon's weather changed under staged edits ('' when it did not)."""
         self._preview_timer: Timer | None = None
         self._filling = False
+        self._sync = asyncio.Lock()
+        """Held while an apply, a revert or a follow talks to the daemon: a change the daemon
+        announces during an apply is read after the apply has filled the form."""
 
     def on_mount(self) -> None:
         self._set_disabled(True)  # until the daemon's weather is in the form
@@ -88,7 +102,7 @@ class EnvironmentPanel(WeatherForm):
     async def fill(self, weather: dict[str, Any]) -> None:
         """Put the daemon's weather in the form; the staged edits are dropped."""
         self.daemon_weather = weather
-        self.changed_meanwhile = False
+        self.changed_meanwhile = ""
         if not self.offered or not self.query("#isa"):
             self._show_state()
             return
@@ -99,7 +113,7 @@ class EnvironmentPanel(WeatherForm):
             await self.put_form(fv)
         finally:
             self._filling = False
-        self._set_disabled(self.store.role != "instructor")
+        self._set_disabled(read_only(self.app))
         self._filled = self.read_form()
         self.check = ("", "")
         self._show_state()
@@ -197,16 +211,21 @@ class EnvironmentPanel(WeatherForm):
             style = {"ok": "green", "error": "bold red", "refused": "bold red", "busy": "dim"}.get(kind, "")
             if text:
                 t.append("\n" + text + ("; nothing was changed" if kind == "refused" else ""), style)
+        elif self.changed_meanwhile:  # edited back to what the form was filled with: no longer the daemon's
+            t.append(" OUT OF DATE ", "bold black on yellow")
+            t.append("  the form shows the weather it was filled with", "yellow")
         else:
             t.append(" APPLIED ", "bold black on green")
             t.append(f"  as in the daemon: {wf.summary(self.daemon_weather)}")
             kind, text = self.check
             if kind == "refused" and text:
                 t.append(f"\n{text}; nothing was changed", "bold red")
-            elif self.store.role != "instructor":
-                t.append("\nread-only (observer)", "cyan")
         if self.changed_meanwhile:
-            t.append("\nThe daemon's weather changed since the form was filled (ctrl+r shows it).", "bold yellow")
+            t.append(f"\nthe daemon's weather changed ({self.changed_meanwhile}): ctrl+r to take it", "bold yellow")
+            t.append(f"\nthe daemon has now: {wf.summary(self.daemon_weather)}", "yellow")
+        if cat and self.offered and read_only(self.app):
+            t.append(f"\n {READ_ONLY_NOTE} ", "bold black on cyan")
+            t.append("  the form shows the daemon's weather", "cyan")
         self.state.update(t)
         for w in self.query("#env-current").results(Static):
             w.update(self._current_text())
@@ -230,29 +249,35 @@ class EnvironmentPanel(WeatherForm):
     def refresh_from_daemon(self) -> None:
         start(self, self._refresh, group="weather-get")
 
-    async def _refresh(self, *, force: bool = False) -> dict[str, Any] | None:
-        """Read the daemon's weather; put it in the form unless edits are staged (``force``: even then)."""
+    async def _refresh(self, *, force: bool = False, reason: str = "") -> dict[str, Any] | None:
+        """Read the daemon's weather; put it in the form unless edits are staged (``force``: even
+        then; ``reason``: what changed it, said in the strip when the edits stay)."""
         if not self.offered:
             return None
-        try:
-            reply = await self.console.send("weather_get")
-        except (CommandError, ClientError) as exc:
-            if force:
-                self.app.notify(str(exc), title="weather_get", severity="error")
-            return None
-        w = wf.weather_of(reply)
-        self.extras = {k: v for k, v in reply.items() if k != "weather"} if isinstance(reply, dict) else {}
-        if w is not None:
-            if force or not self.modified:
-                await self.fill(w)
-            elif w != self.daemon_weather:
-                self.changed_meanwhile = True
-        self._show_state()
-        return reply
+        async with self._sync:
+            try:
+                reply = await self.console.send("weather_get")
+            except (CommandError, ClientError) as exc:
+                if force:
+                    self.app.notify(str(exc), title="weather_get", severity="error")
+                else:
+                    log.info("weather after %s: %s", reason or "a change", exc)
+                return None
+            w = wf.weather_of(reply)
+            self.extras = {k: v for k, v in reply.items() if k != "weather"} if isinstance(reply, dict) else {}
+            if w is not None:
+                if force or (not self.modified and (w != self.daemon_weather or self._filled is None)):
+                    await self.fill(w)
+                elif self.modified and w != self.daemon_weather:
+                    self.daemon_weather = w  # "Now in the daemon" shows it; the form keeps the edits
+                    self.changed_meanwhile = reason or "changed"
+            self._show_state()
+            return reply
 
-    def on_weather_changed(self) -> None:
-        """The daemon says the weather changed (an event): follow it unless edits are staged."""
-        self.refresh_from_daemon()
+    def on_daemon_changed(self, reason: str) -> None:
+        """The daemon's weather may have changed (``reason``: what did it, e.g. "reset by
+        ftelab-console@…", or a weather event's message): follow it unless edits are staged."""
+        start(self, functools.partial(self._refresh, reason=reason), group="weather-follow")
 
     def _refuse(self, text: str) -> None:
         self.check = ("refused", text)
@@ -262,7 +287,14 @@ class EnvironmentPanel(WeatherForm):
         start(self, self._apply, group="weather-apply")
 
     async def _apply(self) -> None:
+        async with self._sync:
+            await self._apply_form()
+
+    async def _apply_form(self) -> None:
         self._cancel_preview()  # the apply's own verdict (applied or refused) is the one shown
+        if read_only(self.app):
+            self._refuse(f"{READ_ONLY_NOTE}: the weather cannot be set from this console")
+            return
         if self.daemon_weather is None or not self.offered:
             self.app.notify("No weather from the daemon yet: nothing to apply.", severity="warning")
             return
