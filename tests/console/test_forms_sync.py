@@ -146,15 +146,17 @@ async def test_staged_loading_edits_stay_and_the_strip_says_the_daemon_changed()
         panel.query_one("#fuel-0", Input).value = "300"
         await until(pilot, lambda: "Preview (not applied)" in strip(panel, "#result"), "the preview of the staged edit")
         link.loading["payload_kg"]["centreline_store"] = 400.0  # another console loads a store
+        n_before = len(link.sent)
         link.changed("loading", "ftelab-console@other")
         await until(pilot, lambda: panel.changed_meanwhile != "", "the change noticed")
         state = strip(panel, "#load-state")
         assert "MODIFIED, not applied" in state
         assert "the daemon's loading changed (loading by ftelab-console@other): ctrl+r to take it" in state
         assert panel.query_one("#fuel-0", Input).value == "300"  # the edit kept
-        # the preview made against the old loading goes; the staged edits are checked against the new one
-        await until(pilot, lambda: panel.last_preview["mass_kg"] == pytest.approx(8000 + 90.7 + 400 + 300 + 680.4), "a fresh preview")
-        assert "Preview (not applied)" in strip(panel, "#result")
+        # the preview made against the old loading goes; the staged edits (the whole form) are checked again
+        await until(pilot, lambda: "loading" in link.sent[link.sent.index("status", n_before) :], "a fresh preview asked for")
+        await until(pilot, lambda: "Preview (not applied)" in strip(panel, "#result"), "the fresh preview shown")
+        assert panel.last_preview["mass_kg"] == pytest.approx(8000 + 90.7 + 0.0 + 300 + 680.4)
         await pilot.press("ctrl+r")
         await until(pilot, lambda: panel.query_one("#payload-1", Input).value == "400.0", "the daemon's loading taken")
         assert panel.query_one("#fuel-0", Input).value == "680.4" and panel.changed_meanwhile == ""
