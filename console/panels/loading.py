@@ -51,6 +51,10 @@ PREVIEW_DELAY_S = 0.25
 """Wait this long after the last keystroke before asking the daemon for a preview."""
 
 
+class _Form(VerticalScroll, can_focus=False):
+    """The form's scroll area: tab goes straight to the first field (the keys scroll it as they move)."""
+
+
 class LoadingPanel(Vertical):
     """Its keys (``ctrl+s`` apply, ``ctrl+r`` revert) are in :mod:`console.keys`."""
 
@@ -59,14 +63,15 @@ class LoadingPanel(Vertical):
     LoadingPanel #load-state { height: auto; padding: 0 1; background: $boost; }
     LoadingPanel #load-body { height: 1fr; }
     LoadingPanel #form { width: 56; height: 1fr; padding: 0 1; }
-    LoadingPanel .row { height: 3; }
-    LoadingPanel .row Label { width: 1fr; padding-top: 1; }
+    LoadingPanel .row { height: 1; }
+    LoadingPanel .row Label { width: 1fr; }
     LoadingPanel .row Input { width: 16; }
     LoadingPanel .section { text-style: bold; margin-top: 1; }
+    LoadingPanel #load-ro { color: $text-muted; }
     LoadingPanel #right { width: 1fr; height: 1fr; }
     LoadingPanel CgEnvelope { height: 1fr; min-height: 8; }
     LoadingPanel #result { height: auto; min-height: 4; padding: 0 1; }
-    LoadingPanel .buttons { height: 3; margin-top: 1; }
+    LoadingPanel .buttons { height: 1; margin-top: 1; }
     LoadingPanel .buttons Button { margin-right: 1; }
     """
 
@@ -78,6 +83,8 @@ class LoadingPanel(Vertical):
         self.last_preview: dict[str, Any] | None = None
         self.daemon_loading: dict[str, Any] | None = None
         """The daemon's loading as last read or applied (``status`` → ``loading``)."""
+        self._composed: dict[str, str] = {}
+        """The form's texts as built (the profile's default loading, no CG move)."""
         self._filled: dict[str, str] | None = None
         """The form's texts as last filled from the daemon or applied: edits differ from them."""
         self.applied = False
@@ -98,7 +105,8 @@ class LoadingPanel(Vertical):
 
     def _body(self, stations: list[Any], tanks: list[Any]) -> ComposeResult:
         ro = read_only(self.app)  # an observer sees the daemon's loading and cannot type into it
-        with VerticalScroll(id="form"):
+        self._composed = {"cg": ""}
+        with _Form(id="form"):
             if not stations and not tanks:
                 yield Label("This source has no stations or tanks (a replay cannot be loaded).")
                 return
@@ -110,20 +118,22 @@ class LoadingPanel(Vertical):
                 yield self._row(f"fuel-{i}", t["name"], t["capacity_kg"], t.get("default_kg", 0.0), ro)
             yield Label("CG position (% MAC)", classes="section")
             with Horizontal(classes="row"):
-                yield Label("move the CG to (blank: keep)")
-                yield Input(placeholder="keep", type="number", id="cg", validators=[Number(minimum=-100.0, maximum=200.0)], disabled=ro)
+                yield Label("move CG to (blank: keep)")
+                yield Input(
+                    placeholder="keep", type="number", id="cg", validators=[Number(minimum=-100.0, maximum=200.0)], disabled=ro, compact=True
+                )
             with Horizontal(classes="buttons"):
-                yield Button("Set loading (ctrl+s)", id="apply", variant="primary", disabled=ro)
-                yield Button("Current (ctrl+r)", id="refill")
+                yield Button("Set loading (ctrl+s)", id="apply", variant="primary", disabled=ro, compact=True)
+                yield Button("Current (ctrl+r)", id="refill", compact=True)
         with Vertical(id="right"):
             yield CgEnvelope(self.store)
             yield Static("Edit a field to preview the mass and CG.", id="result")
 
-    @staticmethod
-    def _row(ident: str, name: str, max_kg: float, value: float, disabled: bool) -> Horizontal:
+    def _row(self, ident: str, name: str, max_kg: float, value: float, disabled: bool) -> Horizontal:
+        self._composed[ident] = f"{value:.1f}"
         return Horizontal(
             Label(f"{name} (0..{max_kg:.0f})"),
-            Input(f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled),
+            Input(f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled, compact=True),
             classes="row",
         )
 
@@ -153,8 +163,10 @@ class LoadingPanel(Vertical):
 
     @property
     def modified(self) -> bool:
-        """The form holds edits the daemon does not have (staged)."""
-        return self._filled is not None and self._texts() != self._filled
+        """The form holds edits the daemon does not have (staged): it differs from the daemon's
+        loading it was filled with (or, before that, from the profile's defaults it was built with)."""
+        base = self._filled if self._filled is not None else self._composed
+        return bool(base) and self._texts() != base
 
     def on_daemon_changed(self, reason: str) -> None:
         """The daemon's loading may have changed (``reason``: what did it, e.g. "reset by
@@ -209,7 +221,7 @@ class LoadingPanel(Vertical):
     def on_input_changed(self, event: Input.Changed) -> None:
         event.stop()
         self._cancel_preview()
-        if self.modified or self._filled is None:
+        if self.modified:
             self._preview_timer = self.set_timer(PREVIEW_DELAY_S, self.preview)
         elif self.daemon_loading is not None:  # edited back to the daemon's loading
             self._show(self.daemon_loading, applied=True if self.applied else None)
@@ -361,6 +373,8 @@ class LoadingPanel(Vertical):
         elif self.modified:
             t.append(" MODIFIED, not applied ", "bold black on yellow")
             t.append("  ctrl+s applies, ctrl+r reverts", "yellow")
+        elif now is None:
+            t.append(summary, "dim")
         elif self.changed_meanwhile:  # edited back to what the form was filled with: no longer the daemon's
             t.append(" OUT OF DATE ", "bold black on yellow")
             t.append("  the form shows the loading it was filled with", "yellow")

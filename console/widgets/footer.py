@@ -6,12 +6,20 @@ does at every focus change: on the Environment screen (19 keys) one Tab through 
 0.25-0.34 s of CPU, most of it re-mounting identical footer keys.  Moving the focus between the
 fields of a form does not change the keys shown, so here the footer is rebuilt only when what it
 would show (key, action, label, enabled) differs from what it shows.
+
+At 80 columns the footer cuts its keys at the right edge; the help key goes first, so that the
+one key that lists all the others is always on screen.
 """
 
 from __future__ import annotations
 
+from textual.app import ComposeResult
 from textual.screen import Screen
 from textual.widgets import Footer
+from textual.widgets._footer import FooterKey
+
+FIRST = "help"
+"""The action of the key shown first (it lists the others)."""
 
 
 def shown_keys(screen: Screen[object]) -> tuple[tuple[str, str, str, bool, str], ...]:
@@ -38,3 +46,7 @@ class KeyFooter(Footer):
         if screen.app.app_focus and self.is_attached and screen is self.screen:
             self._shown = shown
         super().bindings_changed(screen)
+
+    def compose(self) -> ComposeResult:
+        keys = list(super().compose())
+        yield from sorted(keys, key=lambda w: not (isinstance(w, FooterKey) and w.action == FIRST))  # stable: the rest keep their order

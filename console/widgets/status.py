@@ -1,4 +1,8 @@
-"""The status header: aircraft, link, time, run state, time scale, recording, pacing; active failures and alarms."""
+"""The status header: aircraft, link, time, run state, time scale, recording, pacing; active failures and alarms.
+
+The first line is the flight at a glance and is cut at the terminal's edge; the failures and
+alarms below it wrap onto as many lines as they need, so that a message (why the run stopped, what
+an alarm says) is never cut: it is what the FTE must read in full."""
 
 from __future__ import annotations
 
@@ -9,12 +13,12 @@ from rich.text import Text
 from textual.widget import Widget
 
 from console.store import Store
-from console.values import mapping, number
+from console.values import Signals, finite, mapping, number
 
 
 class StatusBar(Widget):
     DEFAULT_CSS = """
-    StatusBar { height: 2; background: $panel; color: $text; padding: 0 1; }
+    StatusBar { height: auto; min-height: 2; background: $panel; color: $text; padding: 0 1; }
     """
 
     def __init__(self, store: Store, *, id: str | None = None) -> None:
@@ -22,15 +26,31 @@ class StatusBar(Widget):
         self.store = store
         self.link = "connecting"
         self.link_ok = False
+        self._laid_out: tuple[str, int] | None = None
+        """The alarm text and width the header's height was laid out for."""
 
     def render(self) -> Text:
+        head = self.header_line()
+        head.truncate(max(1, self.size.width), overflow="ellipsis")
+        alarms = self.alarm_lines()
+        if (alarms.plain, self.size.width) != self._laid_out:  # another number of lines, maybe: lay out again
+            self._laid_out = (alarms.plain, self.size.width)
+            self.call_later(self.refresh, layout=True)
+        t = Text(no_wrap=False, overflow="fold")
+        t.append_text(head)
+        t.append("\n")
+        t.append_text(alarms)
+        return t
+
+    def header_line(self) -> Text:
+        """Aircraft, link, time, run state, time scale, recording, pacing, source (cut at the edge)."""
         st = self.store
         f = st.latest or {}
         cat = st.catalogue
         narrow = self.size.width < 120
         profile = mapping(cat.get("profile"))
         name = (profile.get("name") if narrow else profile.get("title")) or mapping(cat.get("recording")).get("path") or "ftelab"
-        t = Text(no_wrap=True, overflow="ellipsis")
+        t = Text()
         t.append(f"{name}", "bold")
         t.append("  ")
         t.append(f" {self.link} ", "bold black on green" if self.link_ok else "bold white on red")
@@ -47,6 +67,10 @@ class StatusBar(Widget):
             if mapping(f.get("recording")).get("active"):
                 t.append("  ")
                 t.append(" REC ", "bold white on red")
+            if narrow and st.role == "observer":
+                t.append("  OBSERVER", "bold cyan")
+            if narrow:  # at 80 columns the Observer's read-outs may end above the mass and CG: they are here
+                t.append(f"  {loading_text(st.values)}", "bold")
             p = mapping(f.get("pacing"))
             overruns = number(p.get("overruns"))
             jitter = number(p.get("jitter_p99_ms"))
@@ -57,9 +81,17 @@ class StatusBar(Widget):
             xp = mapping(f.get("link"))
             if xp:
                 t.append(xplane_text(xp, narrow), "bold red" if xp.get("state") != "up" else "green")
-            if st.role == "observer":
-                t.append("  OBSERVER" if narrow else "  OBSERVER (read-only)", "bold cyan")
-        t.append("\n")
+            if not narrow and st.role == "observer":
+                t.append("  OBSERVER (read-only)", "bold cyan")
+            if not narrow:
+                t.append(f"  {loading_text(st.values)}")
+        return t
+
+    def alarm_lines(self) -> Text:
+        """The active failures and the alarms with their whole messages, wrapped (never cut)."""
+        st = self.store
+        f = st.latest or {}
+        t = Text(no_wrap=False, overflow="fold")
         failed = (
             [str(x) for x in f.get("failures") or [] if isinstance(x, str)]
             if f and self.link_ok and isinstance(f.get("failures"), list)
@@ -91,3 +123,10 @@ def xplane_text(xp: dict[str, Any], narrow: bool) -> str:
         return f"  XP{ver or '?'} {state} {rate:.0f}Hz"
     last = f"last {age * 1000:.0f} ms" if age == age else "no packet yet"
     return f"  X-Plane {ver or '?'} {state} {rate:.0f} Hz, loss {loss:.1f} %, {last}"
+
+
+def loading_text(values: Signals) -> str:
+    """Mass and CG in the header: ``9290 kg 25.0%MAC`` (``----`` where the daemon sends none)."""
+    mass, cg = finite(values.get("mass_kg")), finite(values.get("cg_x_mac"))
+    ms = f"{mass:.0f} kg" if mass is not None else "---- kg"
+    return f"{ms} {cg * 100:.1f}%MAC" if cg is not None else f"{ms} ----%MAC"
