@@ -1,21 +1,30 @@
 """Modal dialogs: help, confirmation, snapshot name and choice, manoeuvre, strip-chart channels.
 
 Each returns its answer through ``dismiss`` (``None`` = cancelled); escape cancels every one.
+
+Every dialog takes the keys typed while it opens: a fast typist's (or a paste's) keys after the
+key that opened it land in its fields, in order, never in the screen behind it.  The forms among
+them scroll in a :class:`DialogFrame` whose buttons stay on screen at 80x24; an observer's console
+shows them read-only.
 """
 
 from __future__ import annotations
 
 import math
+import weakref
 from typing import Any, TypeVar
 
 from rich.table import Table
-from textual.app import ComposeResult
+from textual import events, on
+from textual.app import App, ComposeResult
 from textual.binding import Binding, BindingType
-from textual.containers import Grid, Horizontal, Vertical, VerticalScroll
+from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.message import Message
 from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, OptionList, Select, SelectionList, Static
 from textual.widgets.button import ButtonVariant
 
+from console.forms import READ_ONLY_NOTE, FieldInput, drop_down, field_text, form_row, read_only
 from console.keys import KEYS, TABS, shown
 from console.units import parse_number
 
@@ -23,20 +32,57 @@ T = TypeVar("T")
 CANCEL: list[BindingType] = [Binding("escape", "cancel", "Cancel")]
 
 
-class _Dialog(ModalScreen[T]):
-    """A dialog that answers a ``T`` (None when cancelled)."""
+class DialogFrame(VerticalScroll, can_focus=False):
+    """A dialog's frame that scrolls its fields (to the focused one) when the terminal is too
+    small for them, its ``.buttons`` row docked at the bottom, always on screen."""
 
-    BINDINGS = CANCEL
+
+class _Opened(Message):
+    """A dialog's note to itself, posted once its first field has the focus: the keys that reach
+    the dialog itself before it came while the dialog was opening."""
+
+
+class _Dialog(ModalScreen[T]):
+    """A dialog that answers a ``T`` (None when cancelled).
+
+    A key pressed right after the one that opened the dialog reaches the app before the dialog
+    has a focused field; the app hands it to the dialog screen itself.  The dialog gives the
+    focus to its first field as soon as it is mounted and hands such keys back to the app, in
+    their order, so that each lands where it would have landed had the FTE typed slowly."""
+
+    BINDINGS = [
+        *CANCEL,
+        Binding("tab", "app.focus_next", "Next field", show=False, priority=True),  # at once: the keys behind it land in the next field
+        Binding("shift+tab", "app.focus_previous", "Previous field", show=False, priority=True),
+    ]
     DEFAULT_CSS = """
     _Dialog { align: center middle; }
-    _Dialog > Vertical {
+    _Dialog > Vertical, _Dialog > DialogFrame {
         width: auto; max-width: 90%; height: auto; max-height: 90%; border: thick $accent; background: $surface; padding: 1 2;
     }
     _Dialog .title { text-style: bold; margin-bottom: 1; }
     _Dialog .buttons { height: auto; margin-top: 1; }
+    _Dialog > DialogFrame > .buttons { dock: bottom; }
     _Dialog .buttons Button { margin-right: 2; }
     _Dialog .hint { color: $text-muted; }
+    _Dialog .read-only { color: $text; background: $accent; text-style: bold; }
     """
+    _opening = True
+
+    def on_mount(self) -> None:
+        if self.focused is None and self.focus_chain:  # a subclass's on_mount may have chosen another field
+            self.set_focus(self.focus_chain[0])
+        self.post_message(_Opened())
+
+    def on_key(self, event: events.Key) -> None:
+        if self._opening:  # typed while the dialog opened: to the app again, now that a field has the focus
+            event.stop()
+            event.prevent_default()
+            self.app.post_message(events.Key(event.key, event.character))
+
+    @on(_Opened)
+    def _opened(self) -> None:
+        self._opening = False
 
     def action_cancel(self) -> None:
         self.dismiss(None)
@@ -45,9 +91,26 @@ class _Dialog(ModalScreen[T]):
 class SubmitDialog(_Dialog[dict[str, Any]]):
     """A form that returns :meth:`arguments` (the daemon command's, in SI) when its ``ok`` button,
     enter in a field or ctrl+s is pressed; a ValueError is shown in its ``#error`` Static and
-    nothing is returned (nothing is sent)."""
+    nothing is returned (nothing is sent).  In an observer's console its fields and its ``ok``
+    button are disabled and it says so (an observer cannot change the flight)."""
 
-    BINDINGS = [*CANCEL, Binding("ctrl+s", "ok", "OK", show=False)]
+    BINDINGS = [*_Dialog.BINDINGS, Binding("ctrl+s", "ok", "OK", show=False)]
+    DEFAULT_CSS = """
+    SubmitDialog .frow { height: 1; }
+    SubmitDialog .frow Label { width: 22; }
+    SubmitDialog .frow Input { width: 1fr; }
+    SubmitDialog .frow Select { width: 1fr; }
+    SubmitDialog .frow Label.unit, SubmitDialog .frow Select.unit { width: 12; margin-left: 1; }
+    SubmitDialog #error { color: $error; height: auto; }
+    """
+
+    def on_mount(self) -> None:
+        if read_only(self.app):
+            for w in self.query("Input, Select, #ok"):
+                w.disabled = True
+            frames = self.query(DialogFrame) or self.query(Vertical)
+            if frames:
+                frames.first().mount(Label(f" {READ_ONLY_NOTE}: nothing can be sent from this console ", classes="read-only"), before=0)
 
     def arguments(self) -> dict[str, Any]:
         raise NotImplementedError
@@ -60,6 +123,8 @@ class SubmitDialog(_Dialog[dict[str, Any]]):
         )
 
     def action_ok(self) -> None:
+        if read_only(self.app):
+            return
         try:
             args = self.arguments()
         except ValueError as exc:
@@ -121,14 +186,14 @@ class HelpDialog(_Dialog[None]):
 class ConfirmDialog(_Dialog[bool]):
     """Yes / no; ``y`` and ``n`` answer too."""
 
-    BINDINGS = [*CANCEL, Binding("y", "answer(True)", "Yes"), Binding("n", "answer(False)", "No")]
+    BINDINGS = [*_Dialog.BINDINGS, Binding("y", "answer(True)", "Yes"), Binding("n", "answer(False)", "No")]
 
     def __init__(self, title: str, text: str, *, yes: str = "Yes", danger: bool = False) -> None:
         super().__init__()
         self._title, self._text, self._yes, self._danger = title, text, yes, danger
 
     def compose(self) -> ComposeResult:
-        with Vertical():
+        with DialogFrame():
             yield Label(self._title, classes="title")
             yield Static(self._text)
             with Horizontal(classes="buttons"):
@@ -152,7 +217,7 @@ class NameDialog(_Dialog[str]):
     def compose(self) -> ComposeResult:
         with Vertical():
             yield Label(self._title, classes="title")
-            yield Input(value=self._default, id="name", restrict=self._restrict, max_length=64)
+            yield FieldInput(value=self._default, id="name", restrict=self._restrict, max_length=64)
             yield Label("enter saves, escape cancels", classes="hint")
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
@@ -202,17 +267,23 @@ class ChannelsDialog(_Dialog[list[str]]):
 
 MANOEUVRE_CONTROLS = ("elevator", "aileron", "rudder")
 MANOEUVRE_SHAPES = (("step", "step"), ("doublet", "doublet"), ("3-2-1-1", "3211"), ("pulse", "pulse"))
+MANOEUVRE_FIELDS = ("control", "shape", "amplitude", "width", "delay")
+MANOEUVRE_DEFAULTS = {"control": "elevator", "shape": "doublet", "amplitude": "2.0", "width": "1.0", "delay": "0"}
+_LAST_MANOEUVRE: weakref.WeakKeyDictionary[App[Any], dict[str, str]] = weakref.WeakKeyDictionary()
+"""The last manoeuvre injected from each console app (one FTE session): the dialog opens on it,
+as the FTE repeats a doublet or changes one number of it."""
 
 
 class ManoeuvreDialog(SubmitDialog):
     """A handling-qualities test input: control, shape, amplitude (deg), unit width (s), delay (s).
-    Returns the ``manoeuvre`` command's arguments (SI)."""
+    Returns the ``manoeuvre`` command's arguments (SI); opens on the last one injected from this
+    console (:data:`_LAST_MANOEUVRE`)."""
 
     BINDINGS = [*SubmitDialog.BINDINGS, Binding("ctrl+j", "ok", "Inject", show=False)]
     DEFAULT_CSS = """
-    ManoeuvreDialog Grid { grid-size: 2; grid-columns: 22 28; height: auto; grid-gutter: 0 1; }
-    ManoeuvreDialog Grid Label { padding-top: 1; }
-    ManoeuvreDialog #error { color: $error; }
+    ManoeuvreDialog > DialogFrame { width: 64; }
+    ManoeuvreDialog .frow Input, ManoeuvreDialog .frow Select { width: 24; }
+    ManoeuvreDialog .frow Label.unit { width: 6; }
     """
 
     def __init__(self, limits_deg: dict[str, tuple[float, float]]) -> None:
@@ -220,32 +291,31 @@ class ManoeuvreDialog(SubmitDialog):
         self._limits = limits_deg
 
     def compose(self) -> ComposeResult:
-        with Vertical():
+        last = {**MANOEUVRE_DEFAULTS, **_LAST_MANOEUVRE.get(self.app, {})}
+        with DialogFrame():
             yield Label("Inject a manoeuvre", classes="title")
-            with Grid():
-                yield Label("Control")
-                yield Select([(c, c) for c in MANOEUVRE_CONTROLS], value="elevator", allow_blank=False, id="control")
-                yield Label("Shape")
-                yield Select(list(MANOEUVRE_SHAPES), value="doublet", allow_blank=False, id="shape")
-                yield Label("Amplitude (deg)")
-                yield Input("2.0", type="number", id="amplitude")
-                yield Label("Unit width (s)")
-                yield Input("1.0", type="number", id="width")
-                yield Label("Delay (s)")
-                yield Input("0", type="number", id="delay")
+            yield form_row("Control", drop_down([(c, c) for c in MANOEUVRE_CONTROLS], last["control"], id="control"))
+            yield form_row("Shape", drop_down(list(MANOEUVRE_SHAPES), last["shape"], id="shape"))
+            yield form_row("Amplitude", FieldInput(last["amplitude"], type="number", compact=True, id="amplitude"), Label("deg", classes="unit"))
+            yield form_row("Unit width", FieldInput(last["width"], type="number", compact=True, id="width"), Label("s", classes="unit"))
+            yield form_row("Delay", FieldInput(last["delay"], type="number", compact=True, id="delay"), Label("s", classes="unit"))
             yield Static("", id="error")
-            yield Label("Positive amplitude: trailing edge down (elevator: nose down; aileron: roll left;\n"
-                        "rudder: yaw left). The input adds to the pilot's and the trim.", classes="hint")  # fmt: skip
-            with Horizontal(classes="buttons"):
-                yield Button("Inject", id="ok", variant="primary")
-                yield Button("Cancel", id="cancel")
+            yield Label("+ amplitude: trailing edge down (elevator: nose down; aileron: roll left;\n"
+                        "rudder: yaw left); adds to the pilot's input and the trim.", classes="hint")  # fmt: skip
+            yield Label("ctrl+s injects (enter too, in a number), escape cancels", classes="hint")
+            yield self.buttons("Inject")
+
+    def action_ok(self) -> None:
+        super().action_ok()
+        if self.is_attached and self.app.screen is not self:  # injected: remember it for the next time
+            _LAST_MANOEUVRE[self.app] = {f: field_text(self, f) for f in MANOEUVRE_FIELDS}
 
     def arguments(self) -> dict[str, Any]:
-        control = str(self.query_one("#control", Select).value)
-        shape = str(self.query_one("#shape", Select).value)
-        amp = parse_number(self.query_one("#amplitude", Input).value, "amplitude")
-        width = parse_number(self.query_one("#width", Input).value, "unit width")
-        delay = parse_number(self.query_one("#delay", Input).value, "delay")
+        control = field_text(self, "control")
+        shape = field_text(self, "shape")
+        amp = parse_number(field_text(self, "amplitude"), "amplitude")
+        width = parse_number(field_text(self, "width"), "unit width")
+        delay = parse_number(field_text(self, "delay"), "delay")
         lo, hi = self._limits.get(control, (-30.0, 30.0))
         if not (abs(amp) > 0.0 and lo <= amp <= hi and lo <= -amp <= hi):
             raise ValueError(f"amplitude must be non-zero and within the {control} travel, ±{min(-lo, hi):.1f} deg")

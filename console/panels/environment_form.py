@@ -15,7 +15,7 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.widgets import Button, Input, Label, Select, Static
 
-from console.forms import drop_down, field_text, form_row
+from console.forms import FieldInput, drop_down, field_text, form_row
 from console.panels import weather_form as wf
 from console.store import Store
 from sim_core.units import P_SL, PA_PER_HPA
@@ -69,11 +69,11 @@ class WeatherForm(Vertical):
             with Horizontal(id="env-cols"):
                 with Vertical(classes="env-col"):
                     yield Label("Surface wind (at 20 ft AGL)", classes="section")
-                    yield form_row("from (deg true)", Input("", compact=True, id="surface-from", placeholder="none"))
-                    yield form_row("speed (kt)", Input("", compact=True, id="surface-speed", placeholder="none"))
+                    yield form_row("from (deg true)", FieldInput("", compact=True, id="surface-from", placeholder="none"))
+                    yield form_row("speed (kt)", FieldInput("", compact=True, id="surface-speed", placeholder="none"))
                     yield Label("Turbulence", classes="section")
                     yield form_row("intensity", drop_down(_options(intensities), "none", id="turb-intensity"))
-                    yield form_row("W20 (kt)", Input("", compact=True, id="turb-w20"), kind="explicit")
+                    yield form_row("W20 (kt)", FieldInput("", compact=True, id="turb-w20"), kind="explicit")
                     poes = r.choices("turbulence.poe", wf.POES)
                     yield form_row(
                         "exceedance prob.",
@@ -83,13 +83,13 @@ class WeatherForm(Vertical):
                     yield self._drop_down(
                         "spec (scale lengths)", "turb-spec", "turbulence.spec", defaults=wf.SPECS, value="8785c", labels=SPEC_TITLES
                     )
-                    yield form_row("seed", Input("0", compact=True, id="turb-seed", type="integer"))
+                    yield form_row("seed", FieldInput("0", compact=True, id="turb-seed", type="integer"))
                     yield Label("Atmosphere", classes="section")
-                    yield form_row("ISA deviation (K = °C)", Input("0", compact=True, id="isa"))
-                    yield form_row("QNH (hPa)", Input(f"{P_SL / PA_PER_HPA:g}", compact=True, id="qnh"))
+                    yield form_row("ISA deviation (K = °C)", FieldInput("0", compact=True, id="isa"))
+                    yield form_row("QNH (hPa)", FieldInput(f"{P_SL / PA_PER_HPA:g}", compact=True, id="qnh"))
                     yield form_row(
                         "visibility",
-                        Input("40", compact=True, id="vis"),
+                        FieldInput("40", compact=True, id="vis"),
                         drop_down(_options(tuple(wf.VIS_UNITS)), "km", id="vis-unit", classes="small"),
                     )
                     yield self._drop_down("precipitation", "precip", "precipitation", defaults=wf.PRECIPITATIONS, value="none")
@@ -126,7 +126,7 @@ class WeatherForm(Vertical):
     def _layer_row(self, row: wf.Row) -> Horizontal:
         return Horizontal(
             Label("", classes="rownum"),
-            *(Input(v, compact=True, classes=c) for v, c in zip(row, ("alt", "from", "speed"))),
+            *(FieldInput(v, compact=True, classes=c) for v, c in zip(row, ("alt", "from", "speed"))),
             classes="layer-row",
         )
 
@@ -135,8 +135,8 @@ class WeatherForm(Vertical):
         cover = row[2] if row[2] in covers else covers[0]
         return Horizontal(
             Label("", classes="rownum"),
-            Input(row[0], compact=True, classes="base"),
-            Input(row[1], compact=True, classes="tops"),
+            FieldInput(row[0], compact=True, classes="base"),
+            FieldInput(row[1], compact=True, classes="tops"),
             drop_down(_options(covers), cover, classes="cover"),
             classes="cloud-row",
         )

@@ -28,7 +28,7 @@ from rich.text import Text
 from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
-from console.forms import READ_ONLY_NOTE, read_only
+from console.forms import READ_ONLY_NOTE, FieldInput, read_only
 from console.host import Console
 from console.store import Store
 from console.units import parse_number
@@ -119,7 +119,7 @@ class LoadingPanel(Vertical):
             yield Label("CG position (% MAC)", classes="section")
             with Horizontal(classes="row"):
                 yield Label("move CG to (blank: keep)")
-                yield Input(
+                yield FieldInput(
                     placeholder="keep", type="number", id="cg", validators=[Number(minimum=-100.0, maximum=200.0)], disabled=ro, compact=True
                 )
             with Horizontal(classes="buttons"):
@@ -133,7 +133,7 @@ class LoadingPanel(Vertical):
         self._composed[ident] = f"{value:.1f}"
         return Horizontal(
             Label(f"{name} (0..{max_kg:.0f})"),
-            Input(f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled, compact=True),
+            FieldInput(f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled, compact=True),
             classes="row",
         )
 

@@ -6,11 +6,11 @@ from __future__ import annotations
 from typing import Any
 
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal
 from textual.widgets import Button, Input, Label, Select, Static
 
-from console.dialogs import SubmitDialog
-from console.forms import drop_down, field_text, form_row
+from console.dialogs import DialogFrame, SubmitDialog
+from console.forms import FieldInput, drop_down, field_text, form_row
 from console.units import parse_number
 from console.values import finite
 from sim_core.units import M_PER_FT, M_PER_NMI, MPS_PER_FPS, MPS_PER_KT
@@ -64,13 +64,7 @@ def storm_arguments(where: str, ahead_nm: str, north_nm: str, east_nm: str, radi
 
 class _FormDialog(SubmitDialog):
     DEFAULT_CSS = """
-    _FormDialog > Vertical { width: 64; }
-    _FormDialog .frow { height: 1; }
-    _FormDialog .frow Label { width: 22; }
-    _FormDialog .frow Input { width: 1fr; }
-    _FormDialog .frow Select { width: 1fr; }
-    _FormDialog .frow Label.unit, _FormDialog .frow Select.unit { width: 12; margin-left: 1; }
-    _FormDialog #error { color: $error; height: auto; }
+    _FormDialog > DialogFrame { width: 64; }
     """
 
     def _value(self, ident: str) -> str:
@@ -81,16 +75,16 @@ class GustDialog(_FormDialog):
     """A MIL-F-8785C 1-cosine gust: amplitude, build-up length, body axis, shape."""
 
     def compose(self) -> ComposeResult:
-        with Vertical():
+        with DialogFrame():
             yield Label("1-cosine gust", classes="title")
             yield form_row(
                 "Amplitude",
-                Input("15", compact=True, id="amplitude"),
+                FieldInput("15", compact=True, id="amplitude"),
                 drop_down([(u, u) for u in SPEED_UNITS], "kt", id="amp-unit", classes="unit"),
             )
             yield form_row(
                 "Build-up length",
-                Input("350", compact=True, id="length"),
+                FieldInput("350", compact=True, id="length"),
                 drop_down([(u, u) for u in LENGTH_UNITS], "ft", id="len-unit", classes="unit"),
             )
             axes = [("w: along body z (+ down)", "w"), ("v: along body y (+ right)", "v"), ("u: along body x (+ forward)", "u")]
@@ -123,7 +117,7 @@ class StormDialog(_FormDialog):
         self._east = finite(east_m) or 0.0
 
     def compose(self) -> ComposeResult:
-        with Vertical():
+        with DialogFrame():
             yield Label("Storm cell (microburst)", classes="title")
             places = [
                 ("ahead on the ground track", "ahead"),
@@ -131,15 +125,15 @@ class StormDialog(_FormDialog):
                 ("remove the storm cell", "clear"),
             ]
             yield form_row("Where", drop_down(places, "ahead", id="where"))
-            yield form_row("  distance ahead", Input("2", compact=True, id="ahead"), Label("nm", classes="unit"), kind="ahead")
+            yield form_row("  distance ahead", FieldInput("2", compact=True, id="ahead"), Label("nm", classes="unit"), kind="ahead")
             yield form_row(
-                "  north", Input(f"{self._north / M_PER_NMI:.2f}", compact=True, id="north"), Label("nm", classes="unit"), kind="position"
+                "  north", FieldInput(f"{self._north / M_PER_NMI:.2f}", compact=True, id="north"), Label("nm", classes="unit"), kind="position"
             )
             yield form_row(
-                "  east", Input(f"{self._east / M_PER_NMI:.2f}", compact=True, id="east"), Label("nm", classes="unit"), kind="position"
+                "  east", FieldInput(f"{self._east / M_PER_NMI:.2f}", compact=True, id="east"), Label("nm", classes="unit"), kind="position"
             )
-            yield form_row("Downdraft radius", Input("3300", compact=True, id="radius"), Label("ft", classes="unit"), kind="size")
-            yield form_row("Peak outflow", Input("40", compact=True, id="outflow"), Label("kt", classes="unit"), kind="size")
+            yield form_row("Downdraft radius", FieldInput("3300", compact=True, id="radius"), Label("ft", classes="unit"), kind="size")
+            yield form_row("Peak outflow", FieldInput("40", compact=True, id="outflow"), Label("kt", classes="unit"), kind="size")
             yield Static("", id="error")
             yield Label(
                 f"The aircraft is at north {self._north / M_PER_NMI:.2f} nm, east "

@@ -1,0 +1,150 @@
+"""The console's dialogs from the keyboard, in process (the recorded F-16 stream; the commands a
+dialog sends are recorded, not flown): the manoeuvre dialog remembers the last input for the
+console session and takes fast typing into the right fields; every dialog fits 80x24 with its
+buttons on screen; an observer's forms and dialogs take no edits.
+
+Oracle: the issue's behaviour contract (issue 17: "The manoeuvre dialog remembers the last input;
+fast typing never lands in the wrong field"; "scroll dialogs, keep the essentials on screen";
+"make every instructor form read-only" for an observer), and the dialog's own SI conversion
+(1 deg = pi/180 rad).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import pytest
+from textual import events
+from textual.widgets import Input, Select
+
+import console.app
+from console.app import ConsoleApp
+from console.dialogs import ManoeuvreDialog, NameDialog
+from console.forms import field_text
+from tests.console.recorded import RecordedLink
+
+
+@pytest.fixture(autouse=True)
+def quiet_timers(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(console.app, "NUMBERS_HZ", 1e-3)
+    monkeypatch.setattr(console.app, "PLOTS_HZ", 1e-3)
+
+
+class SentLink(RecordedLink):
+    """The recorded stream; the flight commands are kept in ``sent`` and answered with an empty map."""
+
+    def __init__(self, app: Any, *, role: str = "instructor") -> None:
+        super().__init__(app, role=role)
+        self.sent: list[tuple[str, dict[str, Any]]] = []
+
+    async def command(self, name: str, /, **args: Any) -> dict[str, Any]:
+        if name in ("manoeuvre", "reset", "gust", "storm", "snapshot_save"):
+            self.sent.append((name, args))
+            return {}
+        return await super().command(name, **args)
+
+
+async def until(pilot: Any, predicate: Any, what: str) -> None:
+    for _ in range(200):
+        if predicate():
+            return
+        await pilot.pause(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+async def started(pilot: Any, app: ConsoleApp) -> None:
+    await until(pilot, lambda: app.link.done.is_set() and app.store.catalogue != {} and app.store.latest is not None, "the stream")
+
+
+def make_app(role: str = "instructor") -> tuple[ConsoleApp, SentLink]:
+    app = ConsoleApp()
+    link = SentLink(app, role=role)
+    app.link = link
+    return app, link
+
+
+async def test_fast_typing_after_the_manoeuvre_key_lands_in_the_dialog() -> None:
+    app, link = make_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        # no pause after m: the keys arrive while the dialog opens
+        await pilot.press("m", "tab", "tab", "end", "ctrl+u", "3", "enter")
+        await until(pilot, lambda: link.sent != [], "the manoeuvre sent")
+        assert app.active_tab == "observer"  # "3" did not switch to the Views screen
+        ((name, args),) = link.sent
+        assert name == "manoeuvre" and args["amplitude"] == pytest.approx(math.radians(3.0))
+
+
+def burst(app: ConsoleApp, *keys: str) -> None:
+    """Keys as a fast typist, a paste or a bunching SSH link delivers them: all queued at once,
+    none handled yet (Pilot's press waits for each key to be handled)."""
+    for key in keys:
+        app.post_message(events.Key(key, key if len(key) == 1 else None))
+
+
+async def open_manoeuvre(pilot: Any, app: ConsoleApp) -> ManoeuvreDialog:
+    await pilot.press("m")
+    await until(pilot, lambda: isinstance(app.screen, ManoeuvreDialog) and app.focused is not None, "the manoeuvre dialog")
+    assert app.focused.id == "control"  # its first field
+    dialog = app.screen
+    assert isinstance(dialog, ManoeuvreDialog)
+    return dialog
+
+
+async def test_a_burst_of_keys_in_a_dialog_lands_in_order() -> None:
+    """Bound keys (tab, backspace, ctrl+u, enter) take effect where they were typed among the
+    characters, not after them (Textual runs bound keys late: issue #6605)."""
+    app, link = make_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        await open_manoeuvre(pilot, app)
+        burst(app, "tab", "tab", "end", "ctrl+u", "3", "tab", "end", "backspace", "backspace", "backspace", "2", "enter")
+        await until(pilot, lambda: link.sent != [], "the manoeuvre sent")
+        ((name, args),) = link.sent
+        assert name == "manoeuvre" and args["amplitude"] == pytest.approx(math.radians(3.0)) and args["width_s"] == 2.0
+        await pilot.press("s")
+        await until(pilot, lambda: isinstance(app.screen, NameDialog) and app.focused is not None, "the snapshot name dialog")
+        burst(app, "ctrl+u", "a", "b", "backspace", "c", "enter")
+        await until(pilot, lambda: len(link.sent) == 2, "the snapshot saved")
+        assert link.sent[1] == ("snapshot_save", {"name": "ac"})
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the keys behind the one that opens a dialog are dispatched before that key's binding runs (Textual #6605): "
+    "needs the app to run its bindings in order (ConsoleApp.on_event, the lead's)",
+)
+async def test_a_burst_of_keys_right_after_the_opening_key_lands_in_the_dialog() -> None:
+    app, link = make_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        burst(app, "m", "tab", "tab", "end", "ctrl+u", "3", "enter")
+        await until(pilot, lambda: link.sent != [], "the manoeuvre sent")
+        assert link.sent[0][1]["amplitude"] == pytest.approx(math.radians(3.0))
+
+
+async def test_the_manoeuvre_dialog_opens_on_the_last_input_of_the_session() -> None:
+    app, link = make_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        dialog = await open_manoeuvre(pilot, app)
+        dialog.query_one("#control", Select).value = "rudder"
+        dialog.query_one("#shape", Select).value = "3211"
+        for ident, text in (("amplitude", "-4.5"), ("width", "0.7"), ("delay", "2")):
+            dialog.query_one(f"#{ident}", Input).value = text
+        await pilot.press("ctrl+s")
+        await until(pilot, lambda: link.sent != [], "the manoeuvre sent")
+        assert link.sent[0][1] == {"control": "rudder", "shape": "3211", "amplitude": pytest.approx(math.radians(-4.5)), "width_s": 0.7, "delay_s": 2.0}
+        dialog = await open_manoeuvre(pilot, app)
+        assert [field_text(dialog, f) for f in ("control", "shape", "amplitude", "width", "delay")] == ["rudder", "3211", "-4.5", "0.7", "2"]
+        await pilot.press("escape")  # cancelled: the memory stays the injected one
+        await until(pilot, lambda: app.screen is app.screen_stack[0], "the dialog closed")
+        await pilot.press("m", "ctrl+s")  # the same again, in two keys
+        await until(pilot, lambda: len(link.sent) == 2, "the manoeuvre sent again")
+        assert link.sent[1] == link.sent[0]
+    app2, _ = make_app()  # another console session starts from the defaults
+    async with app2.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app2)
+        dialog = await open_manoeuvre(pilot, app2)
+        assert [field_text(dialog, f) for f in ("control", "shape", "amplitude")] == ["elevator", "doublet", "2.0"]
