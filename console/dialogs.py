@@ -300,8 +300,8 @@ class ManoeuvreDialog(SubmitDialog):
             yield form_row("Unit width", FieldInput(last["width"], type="number", compact=True, id="width"), Label("s", classes="unit"))
             yield form_row("Delay", FieldInput(last["delay"], type="number", compact=True, id="delay"), Label("s", classes="unit"))
             yield Static("", id="error")
-            yield Label("+ amplitude: trailing edge down (elevator: nose down; aileron: roll left;\n"
-                        "rudder: yaw left); adds to the pilot's input and the trim.", classes="hint")  # fmt: skip
+            yield Label("+ amplitude = trailing edge down: elevator nose down,\n"
+                        "aileron roll left, rudder yaw left; adds to pilot and trim.", classes="hint")  # fmt: skip
             yield Label("ctrl+s injects (enter too, in a number), escape cancels", classes="hint")
             yield self.buttons("Inject")
 

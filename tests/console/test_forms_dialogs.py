@@ -16,12 +16,13 @@ from typing import Any
 
 import pytest
 from textual import events
-from textual.widgets import Input, Select
+from textual.widgets import Button, Input, Select, Static
 
 import console.app
 from console.app import ConsoleApp
-from console.dialogs import ManoeuvreDialog, NameDialog
+from console.dialogs import ConfirmDialog, DialogFrame, ManoeuvreDialog, NameDialog
 from console.forms import field_text
+from console.panels.weather_dialogs import GustDialog, StormDialog
 from tests.console.recorded import RecordedLink
 
 
@@ -148,3 +149,69 @@ async def test_the_manoeuvre_dialog_opens_on_the_last_input_of_the_session() -> 
         await started(pilot, app2)
         dialog = await open_manoeuvre(pilot, app2)
         assert [field_text(dialog, f) for f in ("control", "shape", "amplitude")] == ["elevator", "doublet", "2.0"]
+
+
+def on_screen(app: ConsoleApp, widget: Any) -> bool:
+    """The widget is drawn whole inside the terminal and inside its dialog's visible frame."""
+    region = widget.region
+    frame = widget.screen.query_one(DialogFrame).region
+    return region.area > 0 and app.screen.region.contains_region(region) and frame.contains_region(region)
+
+
+@pytest.mark.parametrize("size", [(80, 24), (80, 16)])
+async def test_every_form_dialog_keeps_its_buttons_and_notes_on_screen(size: tuple[int, int]) -> None:
+    app, _link = make_app()
+    async with app.run_test(size=size) as pilot:
+        await started(pilot, app)
+        for keys, kind, note in (
+            (("m",), ManoeuvreDialog, "trailing edge down"),
+            (("6", "escape", "g"), GustDialog, "downdraft"),
+            (("6", "escape", "b"), StormDialog, "places it"),
+            (("x",), ConfirmDialog, None),
+        ):
+            await pilot.press(*keys)
+            await until(pilot, lambda kind=kind: isinstance(app.screen, kind) and app.focused is not None, kind.__name__)
+            await pilot.pause()
+            dialog = app.screen
+            buttons = list(dialog.query(Button))
+            assert buttons and all(on_screen(app, b) for b in buttons), (kind.__name__, size)
+            if note is not None and size[1] >= 24:  # at 80x24 and larger the sign note is there too
+                hint = next(w for w in dialog.query(".hint") if note in str(w.render()))
+                assert on_screen(app, hint), (kind.__name__, size)
+            for i in range(7):  # tab through every field: each one scrolls into view, the buttons stay
+                await pilot.press("tab")
+                focused = app.focused
+                assert focused is not None and on_screen(app, focused), (kind.__name__, size, i, focused)
+                assert all(on_screen(app, b) for b in buttons)
+            await pilot.press("escape")
+            await until(pilot, lambda: app.screen is app.screen_stack[0], "the dialog closed")
+
+
+async def test_an_observer_cannot_edit_a_form_or_a_dialog() -> None:
+    """Keys typed on an observer's Loading screen change no field (the screen keys of issue 17
+    landed in a field); its forms say they are read-only; a dialog opened anyway sends nothing."""
+    app, link = make_app("observer")
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        await pilot.press("4")
+        loading = app.panels["loading"]
+        await until(pilot, lambda: app.active_tab == "loading", "the Loading screen")
+        before = {w.id: w.value for w in loading.query(Input)}
+        assert before and all(w.disabled for w in loading.query(Input))
+        await pilot.press("tab", "tab", "9", "9", "tab", "ctrl+u", "1", "ctrl+s")
+        assert {w.id: w.value for w in loading.query(Input)} == before
+        assert "observer: read-only" in str(loading.query_one("#load-state", Static).render())
+        await pilot.press("6")
+        env = app.panels["environment"]
+        await until(pilot, lambda: env.daemon_weather is not None, "the daemon's weather")
+        assert all(w.disabled for w in env.query("#env-body Input"))
+        assert "observer: read-only" in str(env.state.render())
+        app.push_screen(ManoeuvreDialog({}))  # no key opens it for an observer; were one to, it would send nothing
+        await until(pilot, lambda: isinstance(app.screen, ManoeuvreDialog), "the dialog")
+        await pilot.pause()
+        dialog = app.screen
+        assert all(w.disabled for w in dialog.query("Input, Select")) and dialog.query_one("#ok", Button).disabled
+        assert any("observer: read-only" in str(w.render()) for w in dialog.query(".read-only"))
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+        assert isinstance(app.screen, ManoeuvreDialog) and link.sent == []
