@@ -21,7 +21,8 @@ from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.message import Message
 from textual.screen import ModalScreen
-from textual.widgets import Button, Input, Label, OptionList, Select, SelectionList, Static
+from textual.widget import Widget
+from textual.widgets import Button, Input, Label, OptionList, SelectionList, Static
 from textual.widgets.button import ButtonVariant
 
 from console.forms import READ_ONLY_NOTE, FieldInput, drop_down, field_text, form_row, read_only
@@ -108,9 +109,9 @@ class SubmitDialog(_Dialog[dict[str, Any]]):
         if read_only(self.app):
             for w in self.query("Input, Select, #ok"):
                 w.disabled = True
-            frames = self.query(DialogFrame) or self.query(Vertical)
-            if frames:
-                frames.first().mount(Label(f" {READ_ONLY_NOTE}: nothing can be sent from this console ", classes="read-only"), before=0)
+            frame: Widget | None = next(iter(self.query(DialogFrame)), None) or next(iter(self.query(Vertical)), None)
+            if frame is not None:
+                frame.mount(Label(f" {READ_ONLY_NOTE}: nothing can be sent from this console ", classes="read-only"), before=0)
 
     def arguments(self) -> dict[str, Any]:
         raise NotImplementedError
@@ -296,7 +297,9 @@ class ManoeuvreDialog(SubmitDialog):
             yield Label("Inject a manoeuvre", classes="title")
             yield form_row("Control", drop_down([(c, c) for c in MANOEUVRE_CONTROLS], last["control"], id="control"))
             yield form_row("Shape", drop_down(list(MANOEUVRE_SHAPES), last["shape"], id="shape"))
-            yield form_row("Amplitude", FieldInput(last["amplitude"], type="number", compact=True, id="amplitude"), Label("deg", classes="unit"))
+            yield form_row(
+                "Amplitude", FieldInput(last["amplitude"], type="number", compact=True, id="amplitude"), Label("deg", classes="unit")
+            )
             yield form_row("Unit width", FieldInput(last["width"], type="number", compact=True, id="width"), Label("s", classes="unit"))
             yield form_row("Delay", FieldInput(last["delay"], type="number", compact=True, id="delay"), Label("s", classes="unit"))
             yield Static("", id="error")

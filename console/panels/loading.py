@@ -20,11 +20,11 @@ import functools
 import logging
 from typing import Any
 
+from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.timer import Timer
 from textual.validation import Number
-from rich.text import Text
 from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
@@ -120,7 +120,12 @@ class LoadingPanel(Vertical):
             with Horizontal(classes="row"):
                 yield Label("move CG to (blank: keep)")
                 yield FieldInput(
-                    placeholder="keep", type="number", id="cg", validators=[Number(minimum=-100.0, maximum=200.0)], disabled=ro, compact=True
+                    placeholder="keep",
+                    type="number",
+                    id="cg",
+                    validators=[Number(minimum=-100.0, maximum=200.0)],
+                    disabled=ro,
+                    compact=True,
                 )
             with Horizontal(classes="buttons"):
                 yield Button("Set loading (ctrl+s)", id="apply", variant="primary", disabled=ro, compact=True)
@@ -133,7 +138,9 @@ class LoadingPanel(Vertical):
         self._composed[ident] = f"{value:.1f}"
         return Horizontal(
             Label(f"{name} (0..{max_kg:.0f})"),
-            FieldInput(f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled, compact=True),
+            FieldInput(
+                f"{value:.1f}", type="number", id=ident, validators=[Number(minimum=0.0, maximum=max_kg)], disabled=disabled, compact=True
+            ),
             classes="row",
         )
 

@@ -127,7 +127,10 @@ class StormDialog(_FormDialog):
             yield form_row("Where", drop_down(places, "ahead", id="where"))
             yield form_row("  distance ahead", FieldInput("2", compact=True, id="ahead"), Label("nm", classes="unit"), kind="ahead")
             yield form_row(
-                "  north", FieldInput(f"{self._north / M_PER_NMI:.2f}", compact=True, id="north"), Label("nm", classes="unit"), kind="position"
+                "  north",
+                FieldInput(f"{self._north / M_PER_NMI:.2f}", compact=True, id="north"),
+                Label("nm", classes="unit"),
+                kind="position",
             )
             yield form_row(
                 "  east", FieldInput(f"{self._east / M_PER_NMI:.2f}", compact=True, id="east"), Label("nm", classes="unit"), kind="position"

@@ -136,9 +136,21 @@ async def test_the_manoeuvre_dialog_opens_on_the_last_input_of_the_session() -> 
             dialog.query_one(f"#{ident}", Input).value = text
         await pilot.press("ctrl+s")
         await until(pilot, lambda: link.sent != [], "the manoeuvre sent")
-        assert link.sent[0][1] == {"control": "rudder", "shape": "3211", "amplitude": pytest.approx(math.radians(-4.5)), "width_s": 0.7, "delay_s": 2.0}
+        assert link.sent[0][1] == {
+            "control": "rudder",
+            "shape": "3211",
+            "amplitude": pytest.approx(math.radians(-4.5)),
+            "width_s": 0.7,
+            "delay_s": 2.0,
+        }
         dialog = await open_manoeuvre(pilot, app)
-        assert [field_text(dialog, f) for f in ("control", "shape", "amplitude", "width", "delay")] == ["rudder", "3211", "-4.5", "0.7", "2"]
+        assert [field_text(dialog, f) for f in ("control", "shape", "amplitude", "width", "delay")] == [
+            "rudder",
+            "3211",
+            "-4.5",
+            "0.7",
+            "2",
+        ]
         await pilot.press("escape")  # cancelled: the memory stays the injected one
         await until(pilot, lambda: app.screen is app.screen_stack[0], "the dialog closed")
         await pilot.press("m", "ctrl+s")  # the same again, in two keys

@@ -45,7 +45,10 @@ class DaemonState(RecordedLink):
     def __init__(self, app: Any, *, role: str = "instructor") -> None:
         super().__init__(app, role=role)
         self.weather: dict[str, Any] = copy.deepcopy(self.stream["replies"]["weather_get"]["weather"])
-        self.loading: dict[str, Any] = {"payload_kg": {"pilot": 90.7, "centreline_store": 0.0}, "fuel_kg": {"left_wing": 680.4, "right_wing": 680.4}}
+        self.loading: dict[str, Any] = {
+            "payload_kg": {"pilot": 90.7, "centreline_store": 0.0},
+            "fuel_kg": {"left_wing": 680.4, "right_wing": 680.4},
+        }
         self.sent: list[str] = []
 
     def loading_reply(self, loading: dict[str, Any]) -> dict[str, Any]:
@@ -82,7 +85,9 @@ class DaemonState(RecordedLink):
         """The daemon's command event, as every subscribed console receives it."""
         t = self.stream["frames"][-1]["t_s"]
         message = {"type": "event", "t_s": t, "wall_s": 1.9e9 + len(self.sent), "kind": "command"}
-        self.app.post_message(DaemonMessage({**message, "message": f"{command} applied ({client})", "data": {"command": command, "client": client}}))
+        self.app.post_message(
+            DaemonMessage({**message, "message": f"{command} applied ({client})", "data": {"command": command, "client": client}})
+        )
 
     def reset(self, *, client: str = "ftelab-ctl@other") -> None:
         """What a reset by another client does: calm air, the profile's default loading."""
