@@ -120,7 +120,9 @@ class EnvironmentPanel(WeatherForm):
 
     @property
     def modified(self) -> bool:
-        if self._filled is None or not self.query("#isa"):
+        """The form holds edits the daemon does not have (staged); not while the daemon's weather
+        is being put in (its rows are being mounted)."""
+        if self._filled is None or self._filling or not self.query("#isa"):
             return False
         return self.read_form() != self._filled
 

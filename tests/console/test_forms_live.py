@@ -21,6 +21,7 @@ from ftelab.client import Client
 from sim_core.units import MPS_PER_KT
 from tests.console.test_console_live import connected, type_into, until
 from tests.console.test_env_failures_live import text_of
+from tests.console.test_forms_sync import speed_shown
 from tests.ftelab.daemon_helpers import DaemonProcess
 
 pytestmark = pytest.mark.live  # a daemon in a subprocess, in real time
@@ -61,20 +62,20 @@ async def test_the_forms_follow_another_clients_loading_weather_recall_and_reset
         # another console sets a crosswind and less fuel: both forms follow
         other(daemon, "weather", weather=crosswind(20.0))
         other(daemon, "loading", fuel_kg={tanks[0]: 100.0})
-        await until(pilot, lambda: env.read_form().surface_speed == "20", what="the crosswind in the form")
+        await until(pilot, lambda: speed_shown(env) == "20", what="the crosswind in the form")
         await until(pilot, lambda: abs(fuel_shown(app, 0) - 100.0) < 1.0, what="the fuel in the Loading form")
         other(daemon, "snapshot_save", name="crosswind")
 
         # calm and full again, then the snapshot recalled: the forms show the recalled state
         other(daemon, "weather_preset", name="calm")
         other(daemon, "loading", fuel_kg={tanks[0]: initial["fuel_kg"][tanks[0]]})
-        await until(pilot, lambda: env.read_form().surface_speed == "", what="calm air in the form")
+        await until(pilot, lambda: speed_shown(env) == "", what="calm air in the form")
         other(daemon, "snapshot_recall", name="crosswind")
         daemon_fuel = other(daemon, "status")["loading"]["fuel_kg"][tanks[0]]
         daemon_wind = other(daemon, "weather_get")["weather"].get("surface")
         await until(pilot, lambda: abs(fuel_shown(app, 0) - daemon_fuel) < 1.0, what="the recalled fuel in the form")
         if daemon_wind:  # the daemon restores the weather with a snapshot (issue 17's contract)
-            await until(pilot, lambda: env.read_form().surface_speed == "20", what="the recalled crosswind in the form")
+            await until(pilot, lambda: speed_shown(env) == "20", what="the recalled crosswind in the form")
 
         # staged weather edits, then a reset by the other console: the edits stay, the strip says so
         await type_into(pilot, "surface-speed", "35")
@@ -83,7 +84,7 @@ async def test_the_forms_follow_another_clients_loading_weather_recall_and_reset
         await until(pilot, lambda: env.changed_meanwhile.startswith("reset by other-console"), what="the reset noticed")
         state = text_of(env.state, 80)
         assert "MODIFIED, not applied" in state and "ctrl+r to take it" in state
-        assert env.read_form().surface_speed == "35"
+        assert speed_shown(env) == "35"
         # the unedited Loading form took the reset's loading
         reset_fuel = other(daemon, "status")["loading"]["fuel_kg"][tanks[0]]
         await until(pilot, lambda: abs(fuel_shown(app, 0) - reset_fuel) < 1.0, what="the reset loading in the form")

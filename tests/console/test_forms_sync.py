@@ -110,6 +110,11 @@ async def until(pilot: Any, predicate: Any, what: str) -> None:
     raise AssertionError(f"timed out waiting for {what}")
 
 
+def speed_shown(env: Any) -> str | None:
+    """The surface wind speed in the Environment form (None while the daemon's weather is being put in)."""
+    return None if env._filling else env.read_form().surface_speed  # noqa: SLF001
+
+
 def make_app(role: str = "instructor") -> tuple[ConsoleApp, DaemonState]:
     app = ConsoleApp()
     link = DaemonState(app, role=role)
@@ -198,9 +203,9 @@ async def test_a_reset_by_another_client_refills_the_weather_or_flags_the_staged
         env = app.panels["environment"]
         await pilot.press("6")
         await until(pilot, lambda: env.daemon_weather is not None and not env.query_one("#surface-from", Input).disabled, "the weather")
-        assert env.read_form().surface_speed == "12"
+        assert speed_shown(env) == "12"
         link.reset()
-        await until(pilot, lambda: env.read_form().surface_speed == "", "the calm air of the reset in the form")
+        await until(pilot, lambda: speed_shown(env) == "", "the calm air of the reset in the form")
         state = text_of(env.state)
         assert "APPLIED   as in the daemon: no wind, ISA+0" in state and "turbulence" not in state
 
@@ -212,10 +217,10 @@ async def test_a_reset_by_another_client_refills_the_weather_or_flags_the_staged
         state = text_of(env.state)
         assert "MODIFIED, not applied" in state and "APPLIED" not in state.replace("not applied", "")
         assert "the daemon's weather changed (snapshot_recall by ftelab-console@other): ctrl+r to take it" in state
-        assert env.read_form().surface_speed == "25"
+        assert speed_shown(env) == "25"
         assert "270" in text_of(env.query_one("#env-current", Static))  # "Now in the daemon" shows the daemon's
         await pilot.press("ctrl+r")
-        await until(pilot, lambda: env.read_form().surface_speed == "20" and env.changed_meanwhile == "", "the daemon's weather taken")
+        await until(pilot, lambda: speed_shown(env) == "20" and env.changed_meanwhile == "", "the daemon's weather taken")
 
 
 async def test_an_own_apply_ends_applied_as_in_the_daemon() -> None:
