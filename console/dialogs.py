@@ -181,7 +181,7 @@ class HelpDialog(_Dialog[None]):
             yield Label("ftelab console: keys", classes="title")
             with VerticalScroll():
                 yield Static(tab)
-            yield Label("Greyed keys need the instructor role and a live link.  escape closes.", classes="hint")
+            yield Label("Greyed: needs the instructor role and a live link. esc closes.", classes="hint")
 
 
 class ConfirmDialog(_Dialog[bool]):

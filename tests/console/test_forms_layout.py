@@ -61,3 +61,25 @@ async def test_a_stopped_runs_reason_is_shown_in_full_and_the_cg_and_help_stay_o
         keys = list(app.screen.query(FooterKey))
         assert keys[0].action == "help" and app.screen.region.contains_region(keys[0].region)
         assert "? Help" in screen_lines(app)[-1]
+
+
+async def test_the_environment_layer_tables_are_reached_from_the_keyboard_at_80x24() -> None:
+    """Tab from the tab bar through the form: each wind and cloud layer field comes on screen."""
+    app = ConsoleApp()
+    app.link = RecordedLink(app)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await until(pilot, lambda: app.link.done.is_set() and app.panels["environment"].daemon_weather is not None, "the weather")
+        await pilot.press("6")
+        env = app.panels["environment"]
+        await until(pilot, lambda: len(env.read_form().layers) == 2 and not env._filling, "the layers in the form")  # noqa: SLF001
+        wanted = [*env.query(".layer-row Input"), *env.query(".cloud-row Input")]
+        seen = set()
+        for _ in range(40):
+            await pilot.press("tab")
+            focused = app.focused
+            if focused in wanted:
+                assert app.screen.region.contains_region(focused.region) and focused.region.area > 0, focused
+                seen.add(focused)
+            if len(seen) == len(wanted):
+                break
+        assert len(seen) == len(wanted) == 8  # 2 wind layers x 3 fields, 1 cloud layer x 2 text fields
