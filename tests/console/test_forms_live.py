@@ -72,10 +72,11 @@ async def test_the_forms_follow_another_clients_loading_weather_recall_and_reset
         await until(pilot, lambda: speed_shown(env) == "", what="calm air in the form")
         other(daemon, "snapshot_recall", name="crosswind")
         daemon_fuel = other(daemon, "status")["loading"]["fuel_kg"][tanks[0]]
-        daemon_wind = other(daemon, "weather_get")["weather"].get("surface")
+        assert other(daemon, "weather_get")["weather"]["surface"]["speed_mps"] == pytest.approx(
+            20.0 * MPS_PER_KT
+        )  # a snapshot holds the weather
         await until(pilot, lambda: abs(fuel_shown(app, 0) - daemon_fuel) < 1.0, what="the recalled fuel in the form")
-        if daemon_wind:  # the daemon restores the weather with a snapshot (issue 17's contract)
-            await until(pilot, lambda: speed_shown(env) == "20", what="the recalled crosswind in the form")
+        await until(pilot, lambda: speed_shown(env) == "20", what="the recalled crosswind in the form")
 
         # staged weather edits, then a reset by the other console: the edits stay, the strip says so
         await type_into(pilot, "surface-speed", "35")
