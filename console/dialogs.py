@@ -25,7 +25,7 @@ from textual.widget import Widget
 from textual.widgets import Button, Input, Label, OptionList, SelectionList, Static
 from textual.widgets.button import ButtonVariant
 
-from console.forms import READ_ONLY_NOTE, FieldInput, drop_down, field_text, form_row, read_only
+from console.forms import FIELD_KEYS, READ_ONLY_NOTE, FieldInput, drop_down, field_text, form_row, read_only
 from console.keys import KEYS, TABS, shown
 from console.units import parse_number
 
@@ -51,11 +51,7 @@ class _Dialog(ModalScreen[T]):
     focus to its first field as soon as it is mounted and hands such keys back to the app, in
     their order, so that each lands where it would have landed had the FTE typed slowly."""
 
-    BINDINGS = [
-        *CANCEL,
-        Binding("tab", "app.focus_next", "Next field", show=False, priority=True),  # at once: the keys behind it land in the next field
-        Binding("shift+tab", "app.focus_previous", "Previous field", show=False, priority=True),
-    ]
+    BINDINGS = [*CANCEL, *FIELD_KEYS]
     DEFAULT_CSS = """
     _Dialog { align: center middle; }
     _Dialog > Vertical, _Dialog > DialogFrame {

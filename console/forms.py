@@ -5,6 +5,7 @@ text of a field, and whether the console is an observer's (read-only forms)."""
 from __future__ import annotations
 
 from textual import events
+from textual.binding import Binding, BindingType
 from textual.containers import Horizontal
 from textual.dom import DOMNode
 from textual.widget import Widget
@@ -17,15 +18,27 @@ class FieldInput(Input):
     Textual's Input inserts a character as its key arrives but runs a bound key (backspace,
     ctrl+u, enter, or a screen's key) only once the key has bubbled up to the app, after the keys
     queued behind it (Textual issue #6605): typed fast, or bunched by an SSH link, "ctrl+u 3"
-    could give "" and "tab 3" a 3 in the field before.  Here a key the field does not insert runs
-    its binding at once, as the app would have run it (the same chain, from this field up)."""
+    could give "".  Here a key bound on the field itself (its editing keys, enter) runs at once,
+    on this field (the focus may have moved on meanwhile); the keys of the screen bubble up as usual
+    (tab is run as the app receives it: :data:`FIELD_KEYS`)."""
 
     async def _on_key(self, event: events.Key) -> None:
         if event.is_printable:
             return  # Input's own handler, next in the MRO, inserts it
-        if await self.app._check_bindings(event.key):  # noqa: SLF001 - the app's binding lookup, run in order
-            event.stop()
-            event.prevent_default()
+        for binding in self._bindings.key_to_bindings.get(event.key, ()):  # noqa: SLF001 - Input's own bindings
+            if not binding.priority and await self.app.run_action(binding.action, self):
+                event.stop()
+                event.prevent_default()
+                return
+
+
+FIELD_KEYS: list[BindingType] = [
+    Binding("tab", "app.focus_next", "Next field", show=False, priority=True),
+    Binding("shift+tab", "app.focus_previous", "Previous field", show=False, priority=True),
+]
+"""Tab and shift+tab in a form or dialog, run as the app receives them (priority): the keys typed
+behind a tab land in the next field, not in the one the tab leaves (a bound key bubbling up to
+the app runs after the keys queued behind it, Textual #6605)."""
 
 
 def drop_down(options: list[tuple[str, str]], value: str, *, id: str | None = None, classes: str | None = None) -> Select[str]:

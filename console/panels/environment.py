@@ -27,7 +27,7 @@ from textual.timer import Timer
 from textual.widgets import Button, Input, Select, Static
 
 from console.dialogs import ChoiceDialog, ConfirmDialog, NameDialog
-from console.forms import READ_ONLY_NOTE, read_only
+from console.forms import FIELD_KEYS, READ_ONLY_NOTE, read_only
 from console.host import Console
 from console.panels import weather_form as wf
 from console.panels.environment_form import WeatherForm
@@ -44,6 +44,7 @@ PREVIEW_DELAY_S = 0.3
 
 
 class EnvironmentPanel(WeatherForm):
+    BINDINGS = FIELD_KEYS
     DEFAULT_CSS = """
     EnvironmentPanel { height: 1fr; }
     EnvironmentPanel #env-state { height: auto; min-height: 2; padding: 0 1; background: $boost; }

@@ -28,7 +28,7 @@ from textual.validation import Number
 from textual.widgets import Button, Input, Label, Static
 
 from console.dialogs import ConfirmDialog
-from console.forms import READ_ONLY_NOTE, FieldInput, read_only
+from console.forms import FIELD_KEYS, READ_ONLY_NOTE, FieldInput, read_only
 from console.host import Console
 from console.store import Store
 from console.units import parse_number
@@ -57,6 +57,8 @@ class _Form(VerticalScroll, can_focus=False):
 
 class LoadingPanel(Vertical):
     """Its keys (``ctrl+s`` apply, ``ctrl+r`` revert) are in :mod:`console.keys`."""
+
+    BINDINGS = FIELD_KEYS
 
     DEFAULT_CSS = """
     LoadingPanel { height: 1fr; }

@@ -227,3 +227,21 @@ async def test_an_observer_cannot_edit_a_form_or_a_dialog() -> None:
         await pilot.press("ctrl+s")
         await pilot.pause()
         assert isinstance(app.screen, ManoeuvreDialog) and link.sent == []
+
+
+@pytest.mark.parametrize(("screen", "first", "second"), [("6", "surface-from", "surface-speed"), ("4", "payload-0", "payload-1")])
+async def test_a_burst_of_keys_in_a_screens_form_lands_in_order(screen: str, first: str, second: str) -> None:
+    """A tab and the digits typed right behind it: the digits go to the next field (they were lost)."""
+    app, _link = make_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot, app)
+        await pilot.press(screen)
+        panel = app.panels["environment" if screen == "6" else "loading"]
+        await until(pilot, lambda: not panel.query_one(f"#{first}", Input).disabled and panel.query(f"#{second}"), "the form")
+        await until(pilot, lambda: getattr(panel, "daemon_weather", True) is not None, "the daemon's weather in the form")
+        panel.query_one(f"#{first}", Input).focus()
+        await pilot.pause()
+        before = panel.query_one(f"#{first}", Input).value
+        burst(app, "tab", "ctrl+u", "2", "5", "shift+tab", "end", "backspace", "8")
+        await until(pilot, lambda: panel.query_one(f"#{first}", Input).value == before[:-1] + "8", "the first field edited")
+        assert panel.query_one(f"#{second}", Input).value == "25"
