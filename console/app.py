@@ -8,6 +8,8 @@ state of its own.  It imports the signals, the codec and the client library only
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
 import functools
 import inspect
 import logging
@@ -21,7 +23,7 @@ from textual import events
 from textual.app import App, ComposeResult, SystemCommand
 from textual.screen import Screen
 from textual.widget import Widget
-from textual.widgets import TabbedContent, TabPane, Tabs
+from textual.widgets import Input, TabbedContent, TabPane, Tabs
 from textual.worker import Worker, WorkerState
 
 from console import export
@@ -55,6 +57,8 @@ BEHIND_DIALOG_HZ = 1.0
 """The repaint rate of the (dimmed) screen behind an open dialog: each repaint there re-renders
 the whole screen through the dialog's tint (0.6 of a core at 160x48 at the full rates)."""
 STEP_S = 0.1
+DIALOG_MOUNT_WAIT_S = 1.0
+"""How long the keys typed behind a dialog's opening key wait for the dialog (it mounts in ms)."""
 """What one press of the step key advances while frozen."""
 WEATHER_EVENTS = frozenset({"weather", "storm", "gust"})
 ACTION_OF: dict[Key, tuple[str, tuple[object, ...]]] = {key: action for action, key in KEY_BY_ACTION.items()}
@@ -361,6 +365,22 @@ class ConsoleApp(App[None]):
         if key.command is not None and not self.store.command_available(key.command):
             return None  # the daemon's source cannot do it (X-Plane: no freeze, reset, snapshots)
         return True
+
+    async def on_event(self, event: events.Event) -> None:
+        """Keys are handled in the order they were typed.  Textual runs a key's binding only after
+        the keys queued behind it have gone to the focused widget (Textual issue #6605), so a fast
+        "m 3 enter" would type the 3 into the screen, not into the manoeuvre dialog ``m`` opens:
+        here a bound key runs at once, and when it opened a dialog the keys behind it wait (at most
+        a second) until the dialog is mounted and its first field has the focus.  A focused text
+        field keeps its keys (its own bindings run in order: console.forms.FieldInput)."""
+        if isinstance(event, events.Key) and not event.is_forwarded and not isinstance(self.focused, Input):
+            screen = self.screen
+            if await self._check_bindings(event.key, priority=True) or await self._check_bindings(event.key):
+                if self.screen is not screen:
+                    with contextlib.suppress(asyncio.TimeoutError):
+                        await asyncio.wait_for(self.screen._mounted_event.wait(), DIALOG_MOUNT_WAIT_S)
+                return
+        await super().on_event(event)
 
     def on_key(self, event: events.Key) -> None:
         """A key that did nothing because it is greyed: say why (an observer's console, no link,

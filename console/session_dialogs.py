@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from textual.app import ComposeResult
-from textual.containers import Grid, Vertical, VerticalScroll
+from textual.containers import Grid
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
-from console.dialogs import SubmitDialog
+from console.dialogs import DialogFrame, SubmitDialog
 from console.values import mapping
 
 RESETTABLE = ("loading", "weather", "failures")
@@ -38,7 +38,7 @@ class ResetDialog(SubmitDialog):
     gets a *keep* box.  Returns the ``reset`` command's arguments."""
 
     DEFAULT_CSS = """
-    ResetDialog VerticalScroll { height: auto; max-height: 16; }
+    ResetDialog > DialogFrame { width: 80; }
     ResetDialog .detail { color: $text-muted; padding-left: 4; }
     ResetDialog #error { color: $error; }
     """
@@ -51,24 +51,24 @@ class ResetDialog(SubmitDialog):
 
     def compose(self) -> ComposeResult:
         now = f" (now t = {self._t_s:.1f} s)" if self._t_s is not None else ""
-        with Vertical():
+        with DialogFrame():
             yield Label("Reset to the initial condition", classes="title")
             yield Static(
                 f"The flight{now} goes back to the scenario's initial position, speed and attitude "
                 "(re-trimmed if the scenario trims); the simulated time restarts at 0.  Snapshots are kept."
             )
-            with VerticalScroll():
-                if not self._parts:
-                    yield Static("Loading, weather and failures are as the scenario starts: nothing else is lost.")
-                for what, detail in self._parts:
-                    yield Checkbox(f"keep the {what}", value=what in self._choice.keep, id=f"keep-{what}", compact=True)
-                    yield Static(f"now: {detail}" if detail else "", classes="detail")
+            if not self._parts:
+                yield Static("Loading, weather and failures are as the scenario starts: nothing else is lost.")
+            for what, detail in self._parts:
+                yield Checkbox(f"keep the {what}", value=what in self._choice.keep, id=f"keep-{what}", compact=True)
+                yield Static(f"now: {detail}" if detail else "", classes="detail")
             yield Static("Unticked: put back as the scenario starts.  Keys: tab / space tick, enter resets.", classes="hint")
             yield Static("", id="error")
             yield self.buttons("Reset", variant="error")
 
     def on_mount(self) -> None:
         self.query_one("#ok").focus()  # enter resets; a box is one tab away
+        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         keep = {what for what, _ in self._parts if self.query_one(f"#keep-{what}", Checkbox).value}
@@ -104,7 +104,7 @@ class RecordDialog(SubmitDialog):
 
     def compose(self) -> ComposeResult:
         last = self._last
-        with Vertical():
+        with DialogFrame():
             yield Label("Start a recording", classes="title")
             with Grid():
                 yield Label("Rate")
@@ -123,6 +123,7 @@ class RecordDialog(SubmitDialog):
 
     def on_mount(self) -> None:
         self.query_one("#ok").focus()
+        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         rate_index = int(self.query_one("#rate", Select).value)  # type: ignore[arg-type]
@@ -164,7 +165,7 @@ class NoteDialog(SubmitDialog):
 
     def compose(self) -> ComposeResult:
         at = f"t = {self._t_s:.1f} s" if self._t_s is not None else "the current sim time"
-        with Vertical():
+        with DialogFrame():
             yield Label(f"Note at {at}", classes="title")
             yield Input("", placeholder="what you saw, e.g. PIO tendency after the doublet", id="text", max_length=NOTE_MAX)
             yield Static("enter adds it to the session log, escape cancels", classes="hint")
@@ -173,6 +174,7 @@ class NoteDialog(SubmitDialog):
 
     def on_mount(self) -> None:
         self.query_one("#text").focus()
+        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         text = " ".join(self.query_one("#text", Input).value.split())

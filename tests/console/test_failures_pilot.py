@@ -235,7 +235,8 @@ async def test_an_older_daemon_gets_the_fire_time_from_the_listing_time() -> Non
         await until(pilot, lambda: "fires in 18.8 s, at t = 44.9 s" in flat(app), "the fire time")
         await frame_at(pilot, app, link, 40.0)
         await until(pilot, lambda: "fires in 4.9 s, at t = 44.9 s" in flat(app), "the countdown")
-        assert "----" not in screen_text(app)
+        region = panel.region  # the Failures screen (the header's mass and CG are not in this stream)
+        assert "----" not in "\n".join(screen_text(app).split("\n")[region.y : region.bottom])
 
 
 @pytest.mark.parametrize("contract", [True, False], ids=["contract", "older-daemon"])

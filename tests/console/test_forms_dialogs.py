@@ -20,9 +20,10 @@ from textual.widgets import Button, Input, Select, Static
 
 import console.app
 from console.app import ConsoleApp
-from console.dialogs import ConfirmDialog, DialogFrame, ManoeuvreDialog, NameDialog
+from console.dialogs import DialogFrame, ManoeuvreDialog, NameDialog
 from console.forms import field_text
 from console.panels.weather_dialogs import GustDialog, StormDialog
+from console.session_dialogs import NoteDialog, RecordDialog, ResetDialog
 from tests.console.recorded import RecordedLink
 
 
@@ -40,6 +41,8 @@ class SentLink(RecordedLink):
         self.sent: list[tuple[str, dict[str, Any]]] = []
 
     async def command(self, name: str, /, **args: Any) -> dict[str, Any]:
+        if name == "reset" and args.get("preview"):
+            return {"discards": [{"what": w, "detail": f"{w} as changed"} for w in ("loading", "weather", "failures")]}
         if name in ("manoeuvre", "reset", "gust", "storm", "snapshot_save"):
             self.sent.append((name, args))
             return {}
@@ -111,11 +114,6 @@ async def test_a_burst_of_keys_in_a_dialog_lands_in_order() -> None:
         assert link.sent[1] == ("snapshot_save", {"name": "ac"})
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the keys behind the one that opens a dialog are dispatched before that key's binding runs (Textual #6605): "
-    "needs the app to run its bindings in order (ConsoleApp.on_event, the lead's)",
-)
 async def test_a_burst_of_keys_right_after_the_opening_key_lands_in_the_dialog() -> None:
     app, link = make_app()
     async with app.run_test(size=(80, 24)) as pilot:
@@ -179,7 +177,9 @@ async def test_every_form_dialog_keeps_its_buttons_and_notes_on_screen(size: tup
             (("m",), ManoeuvreDialog, "trailing edge down"),
             (("6", "escape", "g"), GustDialog, "downdraft"),
             (("6", "escape", "b"), StormDialog, "places it"),
-            (("x",), ConfirmDialog, None),
+            (("x",), ResetDialog, "Unticked"),
+            (("r",), RecordDialog, "daemon's machine"),
+            (("n",), NoteDialog, "session log"),
         ):
             await pilot.press(*keys)
             await until(pilot, lambda kind=kind: isinstance(app.screen, kind) and app.focused is not None, kind.__name__)
