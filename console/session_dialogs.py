@@ -17,6 +17,7 @@ from textual.containers import Grid
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
 from console.dialogs import DialogFrame, SubmitDialog
+from console.forms import FieldInput
 from console.values import mapping
 
 RESETTABLE = ("loading", "weather", "failures")
@@ -68,7 +69,6 @@ class ResetDialog(SubmitDialog):
 
     def on_mount(self) -> None:
         self.query_one("#ok").focus()  # enter resets; a box is one tab away
-        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         keep = {what for what, _ in self._parts if self.query_one(f"#keep-{what}", Checkbox).value}
@@ -112,7 +112,7 @@ class RecordDialog(SubmitDialog):
                 yield Label("Channels")
                 yield Select(list(CHANNEL_SETS), value=str(last.get("channels", "all")), allow_blank=False, id="channels")
                 yield Label("File name")
-                yield Input("", placeholder="default: <aircraft>-<time>.csv", id="name", restrict=r"[A-Za-z0-9_.\-]*", max_length=64)
+                yield FieldInput("", placeholder="default: <aircraft>-<time>.csv", id="name", restrict=r"[A-Za-z0-9_.\-]*", max_length=64)
             yield Checkbox("FTE-unit columns too (ft, kt, deg, fpm)", value=bool(last.get("fte_units", True)), id="fte", compact=True)
             yield Checkbox(
                 "an event column (commands, failures, alarms, notes)", value=bool(last.get("events", True)), id="events", compact=True
@@ -123,7 +123,6 @@ class RecordDialog(SubmitDialog):
 
     def on_mount(self) -> None:
         self.query_one("#ok").focus()
-        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         rate_index = int(self.query_one("#rate", Select).value)  # type: ignore[arg-type]
@@ -167,14 +166,13 @@ class NoteDialog(SubmitDialog):
         at = f"t = {self._t_s:.1f} s" if self._t_s is not None else "the current sim time"
         with DialogFrame():
             yield Label(f"Note at {at}", classes="title")
-            yield Input("", placeholder="what you saw, e.g. PIO tendency after the doublet", id="text", max_length=NOTE_MAX)
+            yield FieldInput("", placeholder="what you saw, e.g. PIO tendency after the doublet", id="text", max_length=NOTE_MAX)
             yield Static("enter adds it to the session log, escape cancels", classes="hint")
             yield Static("", id="error")
             yield self.buttons("Add note")
 
     def on_mount(self) -> None:
         self.query_one("#text").focus()
-        super().on_mount()
 
     def arguments(self) -> dict[str, Any]:
         text = " ".join(self.query_one("#text", Input).value.split())

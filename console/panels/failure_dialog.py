@@ -20,7 +20,7 @@ from textual.widget import Widget
 from textual.widgets import Input, Label, Select, Static
 
 from console.dialogs import CANCEL, SubmitDialog
-from console.forms import drop_down, form_row
+from console.forms import FieldInput, drop_down, form_row
 from console.units import DEG, FT, KT, parse_number, parse_whole
 
 PARAM_UNITS: dict[str, tuple[str, float]] = {"rad": ("deg", DEG), "rad/s": ("deg/s", DEG), "%": ("%", 1.0), "1": ("", 1.0)}
@@ -223,8 +223,8 @@ class ScheduleDialog(SubmitDialog):
                     for p in params:
                         yield self._param_row(m, p)
                 yield self._row("Start", drop_down([(t, k) for k, t in STARTS], "now", id="start"))
-                yield self._row("  at sim time", Input(f"{math.ceil(self.now_s + 10.0):.0f}", compact=True, id="at"), "s", kind="at")
-                yield self._row("  after a delay of", Input("10", compact=True, id="after"), "s", kind="after")
+                yield self._row("  at sim time", FieldInput(f"{math.ceil(self.now_s + 10.0):.0f}", compact=True, id="at"), "s", kind="at")
+                yield self._row("  after a delay of", FieldInput("10", compact=True, id="after"), "s", kind="after")
                 sig = self.signals[0] if self.signals else "alt_msl_m"
                 yield self._row(
                     "  signal",
@@ -232,18 +232,18 @@ class ScheduleDialog(SubmitDialog):
                     kind="crossing",
                 )
                 yield self._row(
-                    "  crosses the value", Input("", compact=True, id="value"), SIGNALS[sig][1], kind="crossing", unit_id="value-unit"
+                    "  crosses the value", FieldInput("", compact=True, id="value"), SIGNALS[sig][1], kind="crossing", unit_id="value-unit"
                 )
                 yield self._row(
                     "  while it is",
                     drop_down([("rising", "rising"), ("falling", "falling")], "rising", id="sense"),
                     kind="crossing",
                 )
-                yield self._row("  MTBF", Input("600", compact=True, id="mtbf"), "s", kind="random")
-                yield self._row("  seed", Input("0", compact=True, id="seed"), kind="random")
+                yield self._row("  MTBF", FieldInput("600", compact=True, id="mtbf"), "s", kind="random")
+                yield self._row("  seed", FieldInput("0", compact=True, id="seed"), kind="random")
                 yield self._row("End", drop_down([(t, k) for k, t in ENDS], "none", id="end"))
-                yield self._row("  until sim time", Input("", compact=True, id="until"), "s", kind="until")
-                yield self._row("  for", Input("30", compact=True, id="for"), "s", kind="for")
+                yield self._row("  until sim time", FieldInput("", compact=True, id="until"), "s", kind="until")
+                yield self._row("  for", FieldInput("30", compact=True, id="for"), "s", kind="for")
             yield Static("", id="error")
             yield Label(now_hint(self.now_s), classes="hint", id="now")
             yield self.buttons("Arm", variant="error")
@@ -261,7 +261,7 @@ class ScheduleDialog(SubmitDialog):
             )
         else:
             hint = f"{lo:.4g}..{hi:.4g}" + ("" if p.get("required") else ", blank: where it is")
-            field = Input("", placeholder=hint, compact=True, id=f"p-{mode}-{p['name']}")
+            field = FieldInput("", placeholder=hint, compact=True, id=f"p-{mode}-{p['name']}")
         row = Horizontal(Label(f"  {title}"), field, Label(unit, classes="unit"), classes=f"frow param m-{mode}")
         return row
 

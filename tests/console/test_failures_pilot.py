@@ -16,6 +16,7 @@ import copy
 from typing import Any, Callable
 
 import pytest
+from textual import events
 from textual.widgets import Input, Label
 
 from console.app import ConsoleApp
@@ -388,3 +389,23 @@ async def test_the_schedule_dialogs_time_follows_the_flight_without_touching_the
         await pilot.press("0")
         assert app.focused is field and field.value == "30" and app.screen is dialog
         assert dialog.now_s == 7.5  # the end-time check uses the time now too
+
+
+async def test_a_fast_typist_s_duration_lands_in_the_schedule_dialog() -> None:
+    """Seen in tmux: "ctrl+u 1 2 0" typed fast into the duration gave an empty field (Textual runs
+    ctrl+u after the digits queued behind it, issue #6605): the dialog's fields take their keys in
+    the order typed, so the arm lasts 120 s."""
+    app, link = start_app(t=6.0)
+    async with app.run_test(size=(160, 48)) as pilot:
+        await on_failures(pilot, app)
+        await pilot.press("F")
+        await until(pilot, lambda: isinstance(app.screen, ScheduleDialog), "the schedule dialog")
+        await choose(pilot, "start", "after")
+        await choose(pilot, "end", "for")
+        app.screen.query_one("#after", Input).focus()
+        await pilot.pause()
+        for key in ("ctrl+u", "2", "0", "tab", "tab", "ctrl+u", "1", "2", "0", "enter"):  # all queued at once
+            app.post_message(events.Key(key, key if len(key) == 1 else None))
+        await until(pilot, lambda: any(n == "fail" for n, _ in link.sent), "the arm")
+        ((_, args),) = [(n, a) for n, a in link.sent if n == "fail"]
+        assert args["after_s"] == 20.0 and args["for_s"] == 120.0
