@@ -13,11 +13,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from textual.app import ComposeResult
-from textual.containers import Grid
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
 from console.dialogs import DialogFrame, SubmitDialog
-from console.forms import FieldInput
+from console.forms import FieldInput, drop_down, form_row
 from console.values import mapping
 
 RESETTABLE = ("loading", "weather", "failures")
@@ -92,27 +91,24 @@ class RecordDialog(SubmitDialog):
     ``record_start`` command's arguments."""
 
     DEFAULT_CSS = """
-    RecordDialog Grid { grid-size: 2; grid-columns: 20 36; height: auto; grid-gutter: 0 1; }
-    RecordDialog Grid Label { padding-top: 1; }
-    RecordDialog #error { color: $error; }
+    RecordDialog > DialogFrame { width: 72; }
+    RecordDialog .frow Input, RecordDialog .frow Select { width: 40; }
     """
 
     def __init__(self, chart_signals: Sequence[str], last: dict[str, Any] | None = None) -> None:
         super().__init__()
         self._chart_signals = list(chart_signals)
-        self._last = last or {}
+        self._last = last if last is not None else {}
 
     def compose(self) -> ComposeResult:
         last = self._last
         with DialogFrame():
             yield Label("Start a recording", classes="title")
-            with Grid():
-                yield Label("Rate")
-                yield Select([(t, i) for i, (t, _) in enumerate(RATES_HZ)], value=int(last.get("rate", 2)), allow_blank=False, id="rate")
-                yield Label("Channels")
-                yield Select(list(CHANNEL_SETS), value=str(last.get("channels", "all")), allow_blank=False, id="channels")
-                yield Label("File name")
-                yield FieldInput("", placeholder="default: <aircraft>-<time>.csv", id="name", restrict=r"[A-Za-z0-9_.\-]*", max_length=64)
+            yield form_row("Rate", drop_down([(t, str(i)) for i, (t, _) in enumerate(RATES_HZ)], str(last.get("rate", 2)), id="rate"))
+            yield form_row("Channels", drop_down(list(CHANNEL_SETS), str(last.get("channels", "all")), id="channels"))
+            name = FieldInput("", placeholder="default: <aircraft>-<time>.csv", id="name", max_length=64, compact=True)
+            name.restrict = r"[A-Za-z0-9_.\-]*"  # what the daemon takes as a file name
+            yield form_row("File name", name)
             yield Checkbox("FTE-unit columns too (ft, kt, deg, fpm)", value=bool(last.get("fte_units", True)), id="fte", compact=True)
             yield Checkbox(
                 "an event column (commands, failures, alarms, notes)", value=bool(last.get("events", True)), id="events", compact=True
@@ -125,7 +121,7 @@ class RecordDialog(SubmitDialog):
         self.query_one("#ok").focus()
 
     def arguments(self) -> dict[str, Any]:
-        rate_index = int(self.query_one("#rate", Select).value)  # type: ignore[arg-type]
+        rate_index = int(str(self.query_one("#rate", Select).value))
         channels = str(self.query_one("#channels", Select).value)
         args: dict[str, Any] = {
             "fte_units": self.query_one("#fte", Checkbox).value,

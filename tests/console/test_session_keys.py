@@ -117,7 +117,7 @@ def test_recording_dialog_sends_the_choices_and_the_notice_gives_path_and_host()
             await ready(pilot, link)
             await pilot.press("r")
             await until(pilot, lambda: isinstance(app.screen, RecordDialog), "the recording dialog")
-            app.screen.query_one("#rate").value = 3  # 10 Hz
+            app.screen.query_one("#rate").value = "3"  # 10 Hz
             app.screen.query_one("#channels").value = "charts"
             await pilot.press("ctrl+s")
             await until(pilot, lambda: sent(link, "record_start"), "record_start")
@@ -125,6 +125,10 @@ def test_recording_dialog_sends_the_choices_and_the_notice_gives_path_and_host()
             assert args["rate_hz"] == 10.0 and args["fte_units"] is True and args["events"] is True
             assert "alt_msl_m" in args["channels"] and "elevator_rad" in args["channels"]
             await until(pilot, lambda: any("/srv/rec/f16-1.csv on simhost" in n for n in notices(app)), "the notice")
+            app.store.latest = {**(app.store.latest or {}), "recording": {"active": False}}
+            await pilot.press("r")  # the next recording offers the same choices
+            await until(pilot, lambda: isinstance(app.screen, RecordDialog), "the recording dialog again")
+            assert app.screen.query_one("#rate").value == "3" and app.screen.query_one("#channels").value == "charts"
 
     asyncio.run(go())
 
