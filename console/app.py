@@ -39,7 +39,7 @@ from console.panels.loading import LoadingPanel
 from console.panels.observer import ObserverPanel
 from console.session_dialogs import NoteDialog, RecordDialog, ResetChoice, ResetDialog
 from console.store import Store
-from console.values import finite, mapping
+from console.values import finite, mapping, number
 from console.widgets.envelope import CgEnvelope
 from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
@@ -252,8 +252,10 @@ class ConsoleApp(App[None]):
         new = [e for e in events if isinstance(e, dict) and _event_key(e) not in seen]
         if not new:
             return
+        jumps = [number(e.get("wall_s"), -math.inf) for e in events if isinstance(e, dict) and _is_jump(e)]
+        last_jump = max(jumps, default=-math.inf)  # the backlog's flights before it are not the one the charts show
         for e in new:
-            self.store.add_event(e)
+            self.store.add_event(e, mark=number(e.get("wall_s"), math.inf) >= last_jump)
         self.events_panel.rewrite(list(self.store.events))
 
     def on_link_down(self, message: LinkDown) -> None:
@@ -582,6 +584,11 @@ class ConsoleApp(App[None]):
                 continue  # greyed (instructor only) or another screen's
             text = f"{screen_titles(k)}: {k.help}" if k.screens else k.help
             yield SystemCommand(f"{k.label} [{k.display or k.key}]", text, functools.partial(self.run_action, k.action))
+
+
+def _is_jump(e: dict[str, Any]) -> bool:
+    """A reset or a snapshot recall: the flight before it is another one."""
+    return e.get("kind") == "command" and mapping(e.get("data")).get("command") in ("reset", "snapshot_recall")
 
 
 def _event_key(e: dict[str, Any]) -> tuple[object, ...]:

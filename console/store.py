@@ -150,10 +150,11 @@ class Store:
         self._count = min(self._count + 1, self._n)
         return True
 
-    def add_event(self, event: dict[str, Any]) -> bool:
+    def add_event(self, event: dict[str, Any], *, mark: bool = True) -> bool:
         """Take an event, in its place in wall-clock order: True if it is the newest (it went at the
         end), False if it went before others (an alarm the daemon sends again on connect; an
-        event without a wall-clock time counts as the newest)."""
+        event without a wall-clock time counts as the newest).  ``mark = False``: logged but not
+        marked on the charts (an event of a flight before a jump this console did not see)."""
         wall = finite(event.get("wall_s"))
         at = len(self.events)
         while wall is not None and at > 0 and wall < number(self.events[at - 1].get("wall_s"), -math.inf):
@@ -166,7 +167,8 @@ class Store:
                 self.events.popleft()
                 at = max(0, at - 1)
             self.events.insert(at, event)
-        self._mark(event)
+        if mark:
+            self._mark(event)
         return newest
 
     # --- marks and jumps --------------------------------------------------------------------

@@ -188,3 +188,32 @@ def test_export_writes_the_screen_and_the_charts_data(tmp_path: Path, monkeypatc
     assert len(t) > 10 and t == sorted(t)
     frame = min(load_stream()["frames"], key=lambda f: abs(float(f["t_s"]) - t[-1]))  # the sample the chart holds
     assert float(rows[-1][1]) == pytest.approx(frame["signals"]["alt_msl_m"] / 0.3048, rel=1e-5)  # ft, as on screen
+
+
+def test_a_backlog_before_a_reset_is_logged_but_not_marked_on_the_charts() -> None:
+    """A console that connects after a reset gets the daemon's recent events: those of the flight
+    before the reset go in the Events log, not as marks on the charts of the flight after it (they
+    would sit at their old sim times on the wrong flight)."""
+
+    def command(t: float, wall: float, name: str) -> dict[str, Any]:
+        return {"t_s": t, "wall_s": wall, "kind": "command", "message": name, "data": {"command": name}}
+
+    backlog = [command(18.0, 1000.0, "trim"), command(0.0, 1100.0, "reset"), command(5.0, 1105.0, "freeze")]
+
+    class BacklogLink(ScriptedLink):
+        async def command(self, name: str, /, **args: Any) -> dict[str, Any]:
+            if name == "events":
+                return {"events": copy.deepcopy(backlog)}
+            return await super().command(name, **args)
+
+    async def go() -> None:
+        app = ConsoleApp()
+        app.link = link = BacklogLink(app)
+        async with app.run_test(size=(120, 40)) as pilot:
+            await ready(pilot, link)
+            await until(pilot, lambda: any(e.get("wall_s") == 1105.0 for e in app.store.events), "the backlog")
+            assert {e["message"] for e in app.store.events} >= {"trim", "reset", "freeze"}  # all logged
+            texts = " ".join(m.text for m in app.store.markers)
+            assert "freeze" in texts and "trim" not in texts
+
+    asyncio.run(go())
