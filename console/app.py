@@ -57,9 +57,9 @@ BEHIND_DIALOG_HZ = 1.0
 """The repaint rate of the (dimmed) screen behind an open dialog: each repaint there re-renders
 the whole screen through the dialog's tint (0.6 of a core at 160x48 at the full rates)."""
 STEP_S = 0.1
+"""What one press of the step key advances while frozen."""
 DIALOG_MOUNT_WAIT_S = 1.0
 """How long the keys typed behind a dialog's opening key wait for the dialog (it mounts in ms)."""
-"""What one press of the step key advances while frozen."""
 WEATHER_EVENTS = frozenset({"weather", "storm", "gust"})
 ACTION_OF: dict[Key, tuple[str, tuple[object, ...]]] = {key: action for action, key in KEY_BY_ACTION.items()}
 KEYS_BY_KEY: dict[str, list[Key]] = {}
@@ -235,8 +235,7 @@ class ConsoleApp(App[None]):
         else:
             self.loading_panel.fill(mapping(status.get("loading")) or None)
             if isinstance(status.get("session_log"), str):
-                host = status.get("host")
-                self._log_local("session", f"session test log: {status['session_log']}" + (f" on {host}" if isinstance(host, str) else ""))
+                self._log_local("session", f"session test log (on the daemon's machine): {status['session_log']}")
             for alarm in status.get("alarms") or []:
                 if isinstance(alarm, dict):
                     self.store.add_alarm({**alarm, "active": True})
@@ -286,13 +285,15 @@ class ConsoleApp(App[None]):
             self.events_panel.rewrite(list(self.store.events))
         kind = event.get("kind")
         data = mapping(event.get("data"))
-        if kind == "failure":
+        changed = set(_changed(kind, data))
+        reason = str(event.get("message") or kind)
+        if kind == "command":
+            reason = f"{data.get('command')} by {data.get('client') or 'a client'}"  # whoever sent it, the screens follow
+        if "failures" in changed:
             self.failures_panel.poll()
-        elif kind in WEATHER_EVENTS:
-            self.environment_panel.on_daemon_changed(str(event.get("message") or kind))
-        elif kind == "command" and data.get("command") in {"reset", "snapshot_recall", "loading", "weather", "weather_preset", "trim"}:
-            reason = f"{data['command']} by {data.get('client') or 'a client'}"  # whoever sent it: the forms show the daemon's state
+        if "loading" in changed:
             self.loading_panel.on_daemon_changed(reason)
+        if "weather" in changed:
             self.environment_panel.on_daemon_changed(reason)
 
     def _log_local(self, kind: str, text: str) -> None:
@@ -451,22 +452,28 @@ class ConsoleApp(App[None]):
         self.push_screen(ChoiceDialog("Recall a snapshot", options, empty="No snapshots saved yet (s saves one)."), recall)
 
     def action_reset(self) -> None:
-        start(self, self._reset, group="reset")
-
-    async def _reset(self) -> None:
-        """Ask the daemon what a reset would put back (its preview), let the instructor keep any
-        of it, then reset; the notice says what was kept and what was discarded."""
-        reply = await self.try_command("reset", preview=True)
-        if reply is None:
-            return
-        discards = reply.get("discards")
+        """Open the reset dialog at once (the keys typed behind ``x`` land in it), then ask the
+        daemon what a reset would put back (its preview) and list it there with a keep box each;
+        the reset keeps what the instructor ticked, and its notice says what was kept and discarded."""
         t_s = finite((self.store.latest or {}).get("t_s"))
 
         def reset(args: dict[str, Any] | None) -> None:
             if args is not None:
                 self.command("reset", then=self._say_reset, **args)
 
-        self.push_screen(ResetDialog(discards if isinstance(discards, list) else [], self.reset_choice, t_s=t_s), reset)
+        dialog = ResetDialog(self.reset_choice, t_s=t_s)
+        self.push_screen(dialog, reset)
+        start(self, functools.partial(self._fill_reset, dialog), group="reset")
+
+    async def _fill_reset(self, dialog: ResetDialog) -> None:
+        reply = await self.try_command("reset", preview=True)
+        if reply is None:  # refused or no link: said in a notification; nothing to choose from
+            if dialog in self.screen_stack:
+                dialog.dismiss(None)
+            return
+        discards = reply.get("discards")
+        if dialog in self.screen_stack:  # not cancelled meanwhile
+            await dialog.show_discards(discards if isinstance(discards, list) else [])
 
     def _say_reset(self, reply: Reply | None) -> None:
         if reply is None:
@@ -584,6 +591,28 @@ class ConsoleApp(App[None]):
                 continue  # greyed (instructor only) or another screen's
             text = f"{screen_titles(k)}: {k.help}" if k.screens else k.help
             yield SystemCommand(f"{k.label} [{k.display or k.key}]", text, functools.partial(self.run_action, k.action))
+
+
+COMMAND_CHANGES: dict[str, tuple[str, ...]] = {
+    "reset": ("loading", "weather", "failures"), "snapshot_recall": ("loading", "weather", "failures"), "trim": ("loading",),
+    "loading": ("loading",), "weather": ("weather",), "weather_preset": ("weather",),
+}  # fmt: skip
+"""What a command event changes, for a daemon whose events do not say (``data.changed``)."""
+
+
+def _changed(kind: object, data: dict[str, Any]) -> list[str]:
+    """What the screens must fetch again after an event: the daemon's ``changed`` for a command
+    (``state``, ``loading``, ``weather``, ``failures``; a trim moves the state, and the Loading
+    form shows the fuel of that state), else what its kind says."""
+    if kind == "failure":
+        return ["failures"]
+    if kind in WEATHER_EVENTS:
+        return ["weather"]
+    if kind != "command":
+        return []
+    given = data.get("changed")
+    parts = [str(p) for p in given] if isinstance(given, list) else list(COMMAND_CHANGES.get(str(data.get("command")), ()))
+    return parts + (["loading"] if "state" in parts else [])
 
 
 def _is_jump(e: dict[str, Any]) -> bool:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from textual.app import ComposeResult
+from textual.containers import Vertical
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
 from console.dialogs import DialogFrame, SubmitDialog
@@ -33,19 +34,21 @@ class ResetChoice:
 
 
 class ResetDialog(SubmitDialog):
-    """Reset to the scenario's initial condition.  ``discards`` is the daemon's ``reset`` preview:
-    the parts that differ from the initial condition, each ``{what, detail}`` in FTE units; each
-    gets a *keep* box.  Returns the ``reset`` command's arguments."""
+    """Reset to the scenario's initial condition.  Opened at once; :meth:`show_discards` then lists
+    the daemon's ``reset`` preview — the parts that differ from the initial condition, each
+    ``{what, detail}`` in FTE units — with a *keep* box each.  Returns the ``reset`` command's
+    arguments (not before the list is shown: a reset must not discard what nobody saw)."""
 
     DEFAULT_CSS = """
     ResetDialog > DialogFrame { width: 80; }
+    ResetDialog #parts { height: auto; }
     ResetDialog .detail { color: $text-muted; padding-left: 4; }
-    ResetDialog #error { color: $error; }
     """
 
-    def __init__(self, discards: Sequence[object], choice: ResetChoice, *, t_s: float | None) -> None:
+    def __init__(self, choice: ResetChoice, *, t_s: float | None) -> None:
         super().__init__()
-        self._parts = [(str(d.get("what")), str(d.get("detail", ""))) for d in map(mapping, discards) if str(d.get("what")) in RESETTABLE]
+        self._parts: list[tuple[str, str]] | None = None
+        self._composed = False
         self._choice = choice
         self._t_s = t_s
 
@@ -57,19 +60,45 @@ class ResetDialog(SubmitDialog):
                 f"The flight{now} goes back to the scenario's initial position, speed and attitude "
                 "(re-trimmed if the scenario trims); the simulated time restarts at 0.  Snapshots are kept."
             )
-            if not self._parts:
-                yield Static("Loading, weather and failures are as the scenario starts: nothing else is lost.")
-            for what, detail in self._parts:
-                yield Checkbox(f"keep the {what}", value=what in self._choice.keep, id=f"keep-{what}", compact=True)
-                yield Static(f"now: {detail}" if detail else "", classes="detail")
-            yield Static("Unticked: put back as the scenario starts.  Keys: tab / space tick, enter resets.", classes="hint")
+            with Vertical(id="parts"):
+                yield Static("Asking the daemon what a reset would put back…", id="asking")
+            yield Static("Ticked: kept; unticked: put back as it starts.  tab, space tick; Reset or ctrl+s resets.", classes="hint")
             yield Static("", id="error")
             yield self.buttons("Reset", variant="error")
 
     def on_mount(self) -> None:
-        self.query_one("#ok").focus()  # enter resets; a box is one tab away
+        self.query_one("#ok").focus()  # enter resets once the list is shown; a box is one tab away
+        self._composed = True
+        if self._parts is not None:  # the daemon answered before the dialog was up
+            self.call_later(self._show_parts)
+
+    async def show_discards(self, discards: Sequence[object]) -> None:
+        """The daemon's preview: a keep box for each part it would put back (each part once)."""
+        parts: dict[str, str] = {}
+        for d in map(mapping, discards):
+            what = str(d.get("what"))
+            if what in RESETTABLE and what not in parts:
+                parts[what] = str(d.get("detail", ""))
+        self._parts = list(parts.items())
+        if self._composed:
+            await self._show_parts()
+
+    async def _show_parts(self) -> None:
+        assert self._parts is not None
+        box = self.query_one("#parts", Vertical)
+        await box.remove_children()
+        if not self._parts:
+            await box.mount(Static("Loading, weather and failures are as the scenario starts: nothing else is lost."))
+        for what, detail in self._parts:
+            await box.mount(
+                Checkbox(f"keep the {what}", value=what in self._choice.keep, id=f"keep-{what}", compact=True),
+                Static(f"now: {detail}" if detail else "", classes="detail"),
+            )
+        self.query_one("#error", Static).update("")
 
     def arguments(self) -> dict[str, Any]:
+        if self._parts is None:
+            raise ValueError("still asking the daemon what a reset would put back; reset once it is listed")
         keep = {what for what, _ in self._parts if self.query_one(f"#keep-{what}", Checkbox).value}
         self._choice.keep = keep | (self._choice.keep - {w for w, _ in self._parts})
         return {f"keep_{what}": True for what in sorted(keep)}

@@ -177,7 +177,7 @@ async def test_every_form_dialog_keeps_its_buttons_and_notes_on_screen(size: tup
             (("m",), ManoeuvreDialog, "trailing edge down"),
             (("6", "escape", "g"), GustDialog, "downdraft"),
             (("6", "escape", "b"), StormDialog, "places it"),
-            (("x",), ResetDialog, "Unticked"),
+            (("x",), ResetDialog, "put back as it starts"),
             (("r",), RecordDialog, "daemon's machine"),
             (("n",), NoteDialog, "session log"),
         ):

@@ -38,11 +38,15 @@ class ScriptedLink(RecordedLink):
         commands.extend({"name": n} for n in ("reset", "note", "record_start", "record_stop") if n not in {c.get("name") for c in commands})
         super().__init__(app, stream, role=role)
         self.sent: list[tuple[str, dict[str, Any]]] = []
+        self.preview_gate: asyncio.Event | None = None
+        """Set: the reset preview is answered only once the test opens the gate (a slow daemon)."""
 
     async def command(self, name: str, /, **args: Any) -> dict[str, Any]:
         self.sent.append((name, args))
         if name == "reset":
             if args.get("preview"):
+                if self.preview_gate is not None:
+                    await self.preview_gate.wait()
                 return {"discards": copy.deepcopy(DISCARDS)}
             kept = [d for d in DISCARDS if args.get(f"keep_{d['what']}")]
             return {"t_s": 0.0, "kept": kept, "discarded": [d for d in DISCARDS if d not in kept]}
@@ -87,12 +91,18 @@ def test_reset_shows_what_it_discards_and_keeps_what_is_ticked() -> None:
         app, link = app_with()
         async with app.run_test(size=(120, 40)) as pilot:
             await ready(pilot, link)
-            await pilot.press("x")
-            await until(pilot, lambda: isinstance(app.screen, ResetDialog), "the reset dialog")
+            link.preview_gate = asyncio.Event()  # the daemon is slow to answer the preview
+            await pilot.press("x", "ctrl+s")  # the dialog is up at once; a reset must wait for the list of what it discards
+            await until(pilot, lambda: "still asking" in str(app.screen.query_one("#error").render()), "the refusal to reset unseen")
+            assert isinstance(app.screen, ResetDialog) and not [a for a in sent(link, "reset") if not a.get("preview")]
+            link.preview_gate.set()
+            await until(pilot, lambda: app.screen.query("#keep-loading"), "the listed parts")
             shown = " ".join(str(s.render()) for s in app.screen.query("Static"))
             for d in DISCARDS:
                 assert d["detail"] in shown  # every part a reset would put back, in FTE units
-            await pilot.click("#keep-weather")  # keep the weather, put back the rest
+            await pilot.pause()
+            app.screen.query_one("#keep-weather").focus()
+            await pilot.press("space")  # keep the weather, put back the rest
             await pilot.press("ctrl+s")
             await until(pilot, lambda: sent(link, "reset") and not sent(link, "reset")[-1].get("preview"), "the reset")
             assert sent(link, "reset")[-1] == {"keep_weather": True}
@@ -100,7 +110,7 @@ def test_reset_shows_what_it_discards_and_keeps_what_is_ticked() -> None:
             assert any("put back loading, failures" in n for n in notices(app))
             # the next reset offers the same choice
             await pilot.press("x")
-            await until(pilot, lambda: isinstance(app.screen, ResetDialog), "the reset dialog again")
+            await until(pilot, lambda: isinstance(app.screen, ResetDialog) and app.screen.query("#keep-loading"), "the dialog again")
             assert app.screen.query_one("#keep-weather").value is True
             assert app.screen.query_one("#keep-loading").value is False
             await pilot.press("escape")
