@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from console.units import Q
+from console.units import quantity
 
 EXPORT_DIR_ENV = "FTELAB_EXPORT_DIR"
 
@@ -49,7 +49,7 @@ def stamp(wall_s: float | None = None) -> str:
 def column_name(signal: str) -> str:
     """The CSV header of a signal shown in its display unit: ``Altitude (ft)``, ``CAS (kt)``, or the
     signal name itself for one without a display unit (then its value is SI)."""
-    q = Q.get(signal)
+    q = quantity(signal)
     if q is None:
         return signal
     return f"{q.label} ({q.unit})" if q.unit else q.label
@@ -70,7 +70,7 @@ def charts_csv(t: np.ndarray, columns: dict[str, np.ndarray], signals: Sequence[
 
 def _shown(signal: str, si: np.ndarray) -> np.ndarray:
     """SI values as the screen shows them (display unit; headings in 0..360)."""
-    q = Q.get(signal)
+    q = quantity(signal)
     if q is None:
         return si
     v = si * q.factor + q.offset

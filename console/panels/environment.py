@@ -33,10 +33,11 @@ from console.panels import weather_form as wf
 from console.panels.environment_form import WeatherForm
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from console.store import Store
-from console.units import parse_number
-from console.values import finite
+from console.units import FT, parse_number
+from console.values import finite, number
 from console.workers import start
 from ftelab.client import ClientError, CommandError
+from sim_core.units import M_PER_NMI
 
 log = logging.getLogger(__name__)
 
@@ -237,10 +238,10 @@ class EnvironmentPanel(WeatherForm):
         t = Text(wf.summary(self.daemon_weather), no_wrap=False)
         storm = self.extras.get("storm")
         if isinstance(storm, dict):
-            r = storm.get("radius_m")
+            r = finite(storm.get("radius_m"))
+            north, east = (number(storm.get(k), 0.0) / M_PER_NMI for k in ("north_m", "east_m"))
             t.append(
-                f"\nstorm cell at north {storm.get('north_m', 0.0):.0f} m, east {storm.get('east_m', 0.0):.0f} m"
-                + (f", radius {r:.0f} m" if isinstance(r, (int, float)) else ""),
+                f"\nstorm cell at north {north:.1f} nm, east {east:.1f} nm" + (f", radius {r * FT:.0f} ft" if r is not None else ""),
                 "magenta",
             )
         gust = self.extras.get("gust")

@@ -8,6 +8,8 @@ FTE scrolled up to read: it stays where it was until the FTE scrolls back to the
 
 from __future__ import annotations
 
+import contextlib
+import math
 import time
 from collections import deque
 from typing import Any
@@ -48,8 +50,11 @@ def event_cells(event: dict[str, Any]) -> tuple[str, str, str, str]:
     """(sim time, wall-clock time, kind, message): ``t = 44.9 s``, ``14:03:07``, ``command``, the
     daemon's text.  A time the event does not carry is blank, not a placeholder."""
     t, wall = event.get("t_s"), event.get("wall_s")
-    sim = f"t = {t:.1f} s" if isinstance(t, (int, float)) and not isinstance(t, bool) else ""
-    clock = time.strftime("%H:%M:%S", time.localtime(wall)) if isinstance(wall, (int, float)) and not isinstance(wall, bool) else ""
+    sim = f"t = {t:.1f} s" if isinstance(t, (int, float)) and not isinstance(t, bool) and math.isfinite(t) else ""
+    clock = ""
+    if isinstance(wall, (int, float)) and not isinstance(wall, bool):
+        with contextlib.suppress(ValueError, OverflowError, OSError):  # NaN, or out of the platform's range
+            clock = time.strftime("%H:%M:%S", time.localtime(wall))
     return sim, clock, str(event.get("kind", "?")), str(event.get("message", ""))
 
 
@@ -86,7 +91,7 @@ class EventLog(RichLog):
 
     def _render_width(self) -> int:
         """The shown width less the scrollbar's (kept free so a scrollbar never re-wraps a line)."""
-        width = self.size.width or self._width + SCROLLBAR or self.app.size.width
+        width = self.size.width or self._width + SCROLLBAR
         return max(MIN_WIDTH, width - SCROLLBAR)
 
     def watch_scroll_y(self, old_value: float, new_value: float) -> None:

@@ -106,7 +106,8 @@ def trigger_text(e: Mapping[str, Any]) -> str:
         verb = "falls below" if e.get("sense") == "falling" else "rises above"
         start = f"when {name} {verb} {amount(e['value'] * factor, unit)}"
     elif finite(e.get("mtbf_s")) is not None:
-        start = f"random, MTBF {e['mtbf_s']:g} s, seed {e.get('seed', 0)}"
+        seed = e.get("seed")
+        start = f"random, MTBF {e['mtbf_s']:g} s" + (f", seed {seed}" if isinstance(seed, int) and not isinstance(seed, bool) else "")
     else:
         start = str(e.get("trigger") or "now")
     return start + end_text(e)

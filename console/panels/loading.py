@@ -69,7 +69,6 @@ class LoadingPanel(Vertical):
     LoadingPanel .row Label { width: 1fr; }
     LoadingPanel .row Input { width: 16; }
     LoadingPanel .section { text-style: bold; margin-top: 1; }
-    LoadingPanel #load-ro { color: $text-muted; }
     LoadingPanel #right { width: 1fr; height: 1fr; }
     LoadingPanel CgEnvelope { height: 1fr; min-height: 8; }
     LoadingPanel #result { height: auto; min-height: 4; padding: 0 1; }

@@ -59,6 +59,11 @@ def is_pacing(event: dict[str, Any]) -> bool:
     return event.get("kind") in ("alarm", "limit", "sim") and any(w in str(event.get("message", "")).lower() for w in PACING_WORDS)
 
 
+SURFACE_CONTROLS = frozenset({"elevator", "aileron", "rudder", "flap"})
+"""Controls whose manoeuvre amplitude is an angle (rad on the wire, deg on the mark); a stick,
+pedal or throttle input is a fraction of its travel."""
+
+
 def mark_for(event: dict[str, Any]) -> Mark | None:
     """The mark an event gets on the charts, or None: commands that change the flight (C; a
     manoeuvre: M, at its start, its delay after the command), failures firing and ending (F),
@@ -76,7 +81,9 @@ def mark_for(event: dict[str, Any]) -> Mark | None:
         args = mapping(data.get("args"))
         if command == "manoeuvre":
             delay = number(args.get("delay_s"), 0.0)
-            text = f"{args.get('control', '?')} {args.get('shape', '?')} {_deg(args.get('amplitude'))}"
+            control = str(args.get("control", "?"))
+            amp = _deg(args.get("amplitude")) if control in SURFACE_CONTROLS else f"{number(args.get('amplitude')):+.2f}"
+            text = f"{control} {args.get('shape', '?')} {amp}"
             return Mark(t + (delay if math.isfinite(delay) else 0.0), "M", text)
         if not command or command in UNMARKED_COMMANDS or command in JUMP_COMMANDS:
             return None

@@ -212,7 +212,7 @@ class StripChart(PlotextPlot):
             ok = y[np.isfinite(y)]
             if ok.size:
                 rng = f"{_fmt(q, float(ok.min()))}..{_fmt(q, float(ok.max()))}"
-                if whole_turn and float(ok.max() - ok.min()) >= 360.0:
+                if whole_turn and float(np.ptp(np.unwrap(ok, period=360.0))) >= 360.0:  # drawn wrapped: unwrap to see the turn
                     rng = "full turn"
                 parts.append(f"{q.name} {rng}" if len(self.quantities) > 1 else f"min..max {rng}")
         width = max(8, self.size.width - 6)  # plotext drops a title wider than its plot
