@@ -491,6 +491,9 @@ class Simulation:
             terrain_m=float(self._env[E_TERRAIN]), tas_mps=float(self._row[self._index["tas_mps"]]),
             dcm_body_from_ned=dcm_body_from_ned(phi, theta, psi),
         )  # fmt: skip
+        ended = self.weather.pop_gust_ended()
+        if ended is not None:
+            self.log_event("gust", f"gust ended (1-cosine on {ended.axis}, flown through)")
         total = self._base_wind + wind
         # the rate of change of the wind over the last step, held over the next one, for the
         # alpha-dot terms (a change without time passing, dt = 0, is a jump, not a rate)

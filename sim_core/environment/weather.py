@@ -387,6 +387,7 @@ class WeatherState:
         self._gust: CosineGust | None = None
         self._gust_distance_m = 0.0
         self._gust_dir_ned: tuple[float, float, float] | None = None
+        self._gust_ended: CosineGust | None = None
         self._t_s = 0.0
 
     @property
@@ -414,6 +415,13 @@ class WeatherState:
         self._gust = gust
         self._gust_distance_m = 0.0
         self._gust_dir_ned = None
+        self._gust_ended = None  # replaced or cancelled: its end is not news any more
+
+    def pop_gust_ended(self) -> CosineGust | None:
+        """The gust that ended by itself (a ``"full"`` one flown through) since the last call, for
+        the executive to say so: whoever shows "gust in progress" must learn that it is over."""
+        ended, self._gust_ended = self._gust_ended, None
+        return ended
 
     def place_storm(self, storm: Microburst | None) -> None:
         self._storm = storm
@@ -455,6 +463,7 @@ class WeatherState:
             wn, we, wd = wn + g * d[0], we + g * d[1], wd + g * d[2]
             if gust.done(self._gust_distance_m):
                 self._gust = None
+                self._gust_ended = gust
         turb = self._dryden.step(dt, tas_mps, agl)
         wind = np.array([wn, we, wd])
         if self._dryden.spec.active:

@@ -1,5 +1,5 @@
 """The history of one session's failures: what was armed, fired, ended, cleared, disarmed,
-replaced or dropped by a reset, and when.
+replaced, kept active over a reset or dropped by one, and when.
 
 The failure manager forgets a failure once it is over (and a reset replaces the manager); an FTE
 reviewing a session, or a console that connected late, needs the whole story.  Each source keeps
@@ -22,7 +22,8 @@ _WHAT = {
 
 HistoryEntry = dict[str, object]
 """``t_s``, ``uid``, ``id``, ``mode``, ``what`` (armed, fired, ended, cleared, disarmed, replaced,
-reset), ``detail`` (the event's text, in FTE units)."""
+kept: active across a reset that kept the failures, reset: discarded by a reset), ``detail`` (the
+event's text, in FTE units)."""
 
 
 class FailureHistory:
@@ -35,8 +36,8 @@ class FailureHistory:
         """Note the failure events among ``events`` (others are ignored)."""
         for ev in events:
             kind, why = str(ev.get("kind", "")), ev.get("why")
-            if why == "kept":  # a reset kept it active
-                what = "reset"
+            if why == "kept":  # a reset kept it active (``reset`` is one the reset discarded)
+                what = "kept"
             elif kind == "failure_cleared":
                 what = "ended" if why == "ended" else "cleared"
             else:

@@ -82,8 +82,9 @@ class FailureManager:
         for fid, act in old.active.items():
             ends = None if act.ends_s is None else t_s + max(0.0, act.ends_s - old_t_s)
             self.active[fid] = Active(act.uid, act.spec, t_s, ends, dict(act.held))
-            kept = self._event("failure_active", act.spec, t_s, f"{act.spec.describe()} kept active across the reset", act.uid)
-            kept["why"] = "kept"
+            until = "" if ends is None else f" (until t = {ends:.1f} s)"
+            kept = self._event("failure_active", act.spec, t_s, f"{act.spec.describe()} kept over the reset{until}", act.uid)
+            kept["why"] = "kept"  # still active, not fired again: no "fired" mark, history "kept"
             events.append(kept)
         for a in old.armed:
             try:
@@ -247,7 +248,8 @@ class FailureManager:
         if d.system == "engines":
             held["lever"] = float(spec.params.get("position", lever[d.index]))
         elif d.system == "flight controls":
-            held["position"] = float(spec.params.get("position_rad", surf[d.index]))
+            if spec.mode == "jam":  # the one mode that holds a position (the others: _position)
+                held["position"] = float(spec.params.get("position_rad", surf[d.index]))
         else:
             ps = _signal(row, "pressure_pa")
             held["ps"] = ps
@@ -362,13 +364,30 @@ class FailureManager:
             if act.ends_s is not None:
                 e["ends_in_s"] = max(0.0, act.ends_s - t_s)
                 e["ends_at_t_s"] = act.ends_s
-            d = self.known.get(act.spec.id)
-            if "position" in act.held:
-                e["position_rad"] = act.held["position"]
-            elif d is not None and d.system == "flight controls" and act.spec.mode in ("hardover", "float") and surf is not None:
-                e["position_rad"] = float(surf[d.index])
+            position = self._position(act, surf)
+            if position is not None:
+                e["position_rad"] = position
             active.append(e)
         return {"armed": armed, "active": active}
+
+    def _position(self, act: Active, surf: np.ndarray | None) -> float | None:
+        """The ``position_rad`` of an active surface failure, for the FTE who reads where the
+        failed surface is: a ``jam`` the position it holds (its given one, or where the surface was
+        when it jammed); a ``hardover`` or a ``float`` the surface's position now, from ``surf``
+        (it runs at its rate to the stop or to neutral: the onset position would be wrong a moment
+        later).  None for the modes that hold no position: ``loss_of_effectiveness`` (the surface
+        still follows the commands, only its effect is reduced) and ``runaway_trim`` (the trim
+        moves on, with the pilot's input on top): the surface signals (``elevator_rad``, ...) show
+        where they are, and a listed position would read as a surface held there.  None too for
+        engines and instruments."""
+        d = self.known.get(act.spec.id)
+        if d is None or d.system != "flight controls":
+            return None
+        if act.spec.mode == "jam":
+            return act.held.get("position")
+        if act.spec.mode in ("hardover", "float") and surf is not None:
+            return float(surf[d.index])
+        return None
 
     def snapshot(self) -> dict[str, object]:
         return copy.deepcopy({"armed": self.armed, "active": self.active, "next": self._next_uid})
@@ -378,7 +397,9 @@ class FailureManager:
         armed, active, next_uid = s.get("armed"), s.get("active"), s.get("next")
         if not (isinstance(armed, list) and isinstance(active, dict) and isinstance(next_uid, int)):
             raise FailureError("not a snapshot of the failures (FailureManager.snapshot)")
-        self.armed, self.active, self._next_uid = armed, active, next_uid
+        # the numbering goes on: a failure armed after a recall must not take the number of one
+        # armed since the snapshot (the session's history still names it)
+        self.armed, self.active, self._next_uid = armed, active, max(self._next_uid, next_uid)
 
 
 def control_derivatives(sim_model: KernelModel, alpha_rad: float, mach: float, surf: np.ndarray) -> dict[str, float]:

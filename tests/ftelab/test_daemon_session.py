@@ -174,8 +174,8 @@ def test_reset_keeps_what_the_instructor_chose_and_only_that(desk: Desk, part: s
         assert [(f["id"], f["fires_at_t_s"]) for f in failures["armed"]] == [("engine.1", pytest.approx(20.0))]
         desk.fly(0.5)
         assert desk.signals()["elevator_rad"] == pytest.approx(0.05, abs=1e-6)  # still jammed there after the reset
-        kept = [h for h in desk("failures")["history"] if h["what"] == "reset"]
-        assert [(h["id"], h["detail"]) for h in kept] == [("elevator", "elevator jam (at 2.9 deg) kept active across the reset")]
+        kept = [h for h in desk("failures")["history"] if h["what"] in ("kept", "reset")]
+        assert [(h["id"], h["what"], h["detail"]) for h in kept] == [("elevator", "kept", "elevator jam (at 2.9 deg) kept over the reset")]
     else:
         assert failures["armed"] == [] and failures["active"] == []
         assert {h["what"] for h in failures["history"] if h["t_s"] > 0} >= {"reset"}

@@ -306,3 +306,31 @@ def test_weather_in_the_executive_review_cases() -> None:
     sim.set_weather(crosswind)
     sim.advance(2)
     assert sim.signals()["wind_d_mps"] == 0.0 and sim.weather.gust is None
+
+
+def test_a_gust_that_ends_by_itself_is_said_once() -> None:
+    """Oracle: 8785C §3.7.4 ("full" shape): the gust is over after 2 dm flown; the executive says
+    so once, with a ``gust`` event ("gust ended"), at the step where the field has no gust any more;
+    a "hold" gust never ends, and a cancelled one is not said to have ended."""
+    from sim_core.simulation import Simulation
+
+    ws = WeatherState(WeatherSpec(), 10.0)
+    ws.trigger_gust(CosineGust(amplitude_mps=4.0, length_m=120.0, axis="w"))
+    ended = []
+    for _ in range(410):
+        _sample(ws)
+        ended.append(ws.pop_gust_ended())
+    (at,) = [i for i, g in enumerate(ended) if g is not None]  # once
+    assert at in (399, 400) and ended[at] == CosineGust(4.0, 120.0, "w")  # 400 x 0.6 m = 2 dm (to rounding)
+    assert ws.gust is None
+    ws.trigger_gust(CosineGust(4.0, 1.0, "u"))
+    _sample(ws)
+    ws.trigger_gust(None)
+    assert ws.pop_gust_ended() is None
+
+    sim = Simulation("c310")
+    sim.trigger_gust(CosineGust(3.0, 30.0, "w"))  # 60 m at about 80 m/s: over in under a second
+    sim.advance(240)
+    gusts = [e for e in sim.pop_events() if e["kind"] == "gust"]
+    assert len(gusts) == 1 and str(gusts[0]["text"]).startswith("gust ended")
+    assert sim.weather.gust is None and 0.0 < float(gusts[0]["t_s"]) < 2.0

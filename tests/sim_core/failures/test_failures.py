@@ -325,3 +325,61 @@ def test_runaway_trim_does_not_depend_on_how_the_run_is_chunked() -> None:
         rows = [sim.advance(n, record_every=1) for n in chunks]
         runs.append(np.vstack(rows))
     np.testing.assert_allclose(runs[0], runs[1], rtol=1e-9, atol=1e-12)  # the same up to rounding
+
+
+def test_failure_numbers_go_on_after_a_snapshot_recall() -> None:
+    """Oracle: docs/failures.md: a failure number names one failure for the session; a failure
+    armed after recalling a snapshot taken before uid 1 and 2 were armed gets 3, never 1 again."""
+    sim = Simulation("navion")
+    snap = sim.snapshot()
+    first = sim.fail({"id": "engine.1", "mode": "flameout", "at_s": 100.0})
+    second = sim.fail({"id": "rudder", "mode": "jam"})
+    sim.restore(snap)
+    assert not sim.failures.armed and not sim.failures.active  # the snapshot's failures: none
+    third = sim.fail({"id": "engine.1", "mode": "flameout", "at_s": 100.0})
+    assert (first, second, third) == (1, 2, 3)
+
+
+def _active(sim: Simulation) -> dict[str, dict[str, object]]:
+    return {str(e["id"]): e for e in sim.failure_listing()["active"]}
+
+
+def test_position_rad_is_where_the_failed_surface_is() -> None:
+    """Oracle: the mode definitions of docs/failures.md: a jam holds its position, so it lists
+    that; a hardover runs to its travel limit and a floating surface trails at neutral, so each
+    lists the surface's position now (rudder_rad, aileron_rad), which after 2 s is the limit
+    (the rate limit brings it there in well under 2 s) and zero, not where they were at the onset;
+    a loss of effectiveness and a runaway trim hold no position, so they list none."""
+    sim = Simulation("c310")
+    s = sim.signals
+    sim.set_pilot(stick_roll=0.6)
+    sim.advance(120)
+    onset_aileron = s()["aileron_rad"]
+    assert abs(onset_aileron) > math.radians(2.0)
+    sim.fail({"id": "elevator", "mode": "jam", "position_rad": 0.02})
+    sim.fail({"id": "rudder", "mode": "hardover", "direction": 1})
+    sim.fail({"id": "aileron", "mode": "float"})
+    sim.advance(240)
+    listing = _active(sim)
+    assert listing["elevator"]["position_rad"] == pytest.approx(0.02)
+    assert listing["rudder"]["position_rad"] == s()["rudder_rad"] == pytest.approx(sim.profile.surfaces["rudder"].max_rad)
+    assert listing["aileron"]["position_rad"] == s()["aileron_rad"] == pytest.approx(0.0, abs=1e-9)
+    other = Simulation("c310")
+    other.fail({"id": "elevator", "mode": "loss_of_effectiveness", "percent": 50.0})
+    other.fail({"id": "rudder", "mode": "runaway_trim", "rate_radps": 0.01})
+    other.advance(60)
+    assert [("position_rad" in e) for e in _active(other).values()] == [False, False]
+
+
+def test_a_failure_kept_over_a_reset_says_so_and_does_not_fire_again() -> None:
+    """Oracle: docs/protocol.md (a failure a reset kept active): its event is a failure_active
+    with why = kept and the text "<id> <mode> kept over the reset", at the reset's time 0; it is
+    still active afterwards under its own number."""
+    sim = Simulation("c310")
+    uid = sim.fail({"id": "engine.1", "mode": "flameout"})
+    sim.advance(60)
+    sim.pop_events()
+    sim.reset(keep=("failures",))
+    (kept,) = [e for e in sim.pop_events() if e["kind"] == "failure_active"]
+    assert (kept["why"], kept["text"], kept["t_s"], kept["uid"]) == ("kept", "engine.1 flameout kept over the reset", 0.0, uid)
+    assert sim.failures.active["engine.1"].uid == uid
