@@ -18,6 +18,13 @@ import numpy as np
 
 from ftelab import __version__
 
+TEXT_ENCODING = "utf-8"
+"""Every text file we write is UTF-8, whatever the locale (a note's "°" or "é" in an ASCII locale
+must not fail the write)."""
+TEXT_ERRORS = "backslashreplace"
+"""A character UTF-8 cannot hold (a lone surrogate from an undecodable file name) is written as
+its escape, never an error."""
+
 
 class CsvRecorder:
     """Writes rows of signals to a CSV file, flushing after every block."""
@@ -31,9 +38,9 @@ class CsvRecorder:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         if exclusive:
             fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o666)
-            self._f: IO[str] = os.fdopen(fd, "w", newline="")
+            self._f: IO[str] = os.fdopen(fd, "w", encoding=TEXT_ENCODING, errors=TEXT_ERRORS, newline="")
         else:
-            self._f = open(self.path, "w", newline="")
+            self._f = open(self.path, "w", encoding=TEXT_ENCODING, errors=TEXT_ERRORS, newline="")
         self._f.write(",".join(self.names) + "\n")
 
     def write(self, block: np.ndarray, text: Sequence[str] | None = None) -> None:
@@ -83,7 +90,7 @@ def write_sidecar(csv_path: Path, content: dict[str, Any]) -> Path:
     tmp = path.with_name(path.name + ".tmp")
     tmp.unlink(missing_ok=True)  # one left by a crash (or a symlink: removed, never followed)
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o666)
-    with os.fdopen(fd, "w") as f:
+    with os.fdopen(fd, "w", encoding=TEXT_ENCODING) as f:
         f.write(json.dumps(doc, indent=2, default=_jsonable) + "\n")
     os.replace(tmp, path)
     return path

@@ -80,7 +80,9 @@ class Daemon:
         self.clock = Clock(self.pacer, self.alarms, wall_s=self._wall_s, advance=self._advance, publish=self._request_frames)
         self.pilot = Pilot(cap.CONTROLS.of(source))
         self.snapshots = SnapshotStore()
-        self.recording = Recordings(source, self.events, record_dir=Path(record_dir) if record_dir else Path.cwd() / "recordings")
+        self.recording = Recordings(
+            source, self.events, record_dir=Path(record_dir) if record_dir else Path.cwd() / "recordings", alarms=self.alarms
+        )
         self.desk: Desk[Source] = Desk(
             source=source, clock=self.clock, events=self.events, alarms=self.alarms, pilot=self.pilot,
             snapshots=self.snapshots, recording=self.recording, reports=self, stop=self.request_stop,
@@ -321,8 +323,7 @@ class Daemon:
                 self._request_frames()
 
     def _tick_housekeeping(self, now: float) -> None:
-        if self.recording.active is not None:
-            self.recording.active.maybe_write()
+        self.recording.write_due()
         self._publish(now)
         self._pacing_watch.check()
         if self._limit_watch is not None:
@@ -345,8 +346,7 @@ class Daemon:
         for s in self.sessions:
             if s.want_events:
                 s.send(event)
-        if self.recording.active is not None:
-            self.recording.active.event(event)
+        self.recording.event(event)
         if self.session_log is not None:
             self.session_log.event(event)
 

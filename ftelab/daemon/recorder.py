@@ -17,6 +17,8 @@ file or its sidecar, never through a symlink.  A refused start changes nothing.
 from __future__ import annotations
 
 import errno
+import logging
+import math
 import os
 import socket
 import time
@@ -27,12 +29,19 @@ import numpy as np
 
 from ftelab import wire
 from ftelab.daemon.capabilities import StateSource, WireMap
-from ftelab.daemon.events import Event, EventLog
+from ftelab.daemon.events import AlarmBoard, Event, EventLog
 from ftelab.daemon.schema import CommandError
 from ftelab.recording import CsvRecorder, write_sidecar
 from sim_core.fte_units import FteUnit, fte_unit
 
+log = logging.getLogger(__name__)
+
 WRITE_PERIOD_S = 0.25
+TIME_EPS_S = 1e-9
+WRITE_ERRORS = (OSError, ValueError)
+"""What writing a recording may raise (a full disk, a file gone, a text the file cannot encode):
+the recording stops with an event and an alarm naming it, the simulation flies on."""
+RECORDING_ALARM = "recording"
 
 
 @dataclass(frozen=True)
@@ -100,10 +109,15 @@ class DaemonRecorder:
         self.every = max(1, every)
         self.columns = columns
         self._csv = CsvRecorder(self.path, columns.header, exclusive=True)
-        self._pending: list[Event] = []
-        """Events not yet in the event column (they go into the first row at or after their time)."""
+        self._pending: list[tuple[int, Event]] = []
+        """Events not yet in the event column, each with the number of the row it goes into
+        (:meth:`_row_for`)."""
         self._buffer: list[np.ndarray] = []
         self._count = 0
+        self._last_t0 = math.inf
+        """The sim time of the first physics row of the last :meth:`add` (kept or not)."""
+        self._last_rows = (0, np.zeros(0))
+        """The number of the first row the last :meth:`add` kept, and the times of those it kept."""
         self._last_write = time.monotonic()
         self.meta = dict(meta)
         self._events: list[Event] = []
@@ -129,51 +143,105 @@ class DaemonRecorder:
         n = rows.shape[0]
         first = (-self._count) % self.every
         self._count += n
-        if first < n:
-            self._buffer.append(self.columns.rows(rows[first :: self.every]))
+        self._last_t0 = float(rows[0, 0])
+        kept = self.columns.rows(rows[first :: self.every]) if first < n else np.zeros((0, len(self.columns.names)))
+        self._last_rows = (self.rows, kept[:, 0].copy())
+        if len(kept):
+            self._buffer.append(kept)
 
     def maybe_write(self, now: float | None = None) -> None:
         now = time.monotonic() if now is None else now
         if now - self._last_write >= WRITE_PERIOD_S:
             self.write()
 
-    def write(self) -> None:
+    def write(self, *, last: bool = False) -> None:
+        """Write the buffered rows but the newest (kept back, with an event column, for the events
+        that may still come for it: an event goes into a row not yet written), or all of them
+        with ``last`` (the close), the events still pending then going into the last row."""
         if self._buffer:
             block = np.vstack(self._buffer)
-            self._csv.write(block, self._event_texts(block[:, 0]) if self.columns.events else None)
-            self._buffer.clear()
+            keep = 0 if last or not self.columns.events else 1
+            out, rest = block[: len(block) - keep], block[len(block) - keep :]
+            self._buffer = [rest] if len(rest) else []
+            if len(out):
+                self._csv.write(out, self._event_texts(self._csv.rows, len(out), last=last) if self.columns.events else None)
         self._last_write = time.monotonic()
 
-    def _event_texts(self, times: np.ndarray) -> list[str]:
-        """The event column of rows at ``times``: each pending event in the first row at or after
-        its time (an event whose rows were written already goes into the next one)."""
-        out: list[str] = []
-        for t in times.tolist():
-            due = [e for e in self._pending if float(e["t_s"]) <= t + 1e-9]  # type: ignore[arg-type]
-            if due:
-                self._pending = [e for e in self._pending if e not in due]
-            out.append(" | ".join(f"{e['kind']}: {e['message']}" for e in due).replace(",", ";").replace("\n", " ").replace("\r", " "))
-        return out
+    def _row_for(self, t_s: float) -> int:
+        """The number of the row an event at sim time ``t_s`` goes into: the first row added
+        after it arrived, or one of the rows the last :meth:`add` kept, the first at or after
+        its time, when it came from that block's steps (a failure fired, a gust ended: their
+        step's row) or at its end (a command, a note: the row of the moment).  Never by time
+        alone: the time goes back at a reset or a recall, and an event of the flight after the
+        jump must not go into a row of the flight before it."""
+        first, times = self._last_rows
+        if t_s >= self._last_t0 - TIME_EPS_S:
+            for i, t in enumerate(times.tolist()):
+                if t >= t_s - TIME_EPS_S and first + i >= self._csv.rows:
+                    return first + i
+        return self.rows
+
+    def _event_texts(self, start: int, n: int, *, last: bool) -> list[str]:
+        """The event column of rows ``start`` .. ``start + n - 1``: each pending event in its row
+        (one already written: in the first row written after it), all the others in the last
+        row when ``last``."""
+        out: list[list[Event]] = [[] for _ in range(n)]
+        left: list[tuple[int, Event]] = []
+        for row, e in self._pending:
+            if row < start + n or last:
+                out[min(max(row - start, 0), n - 1)].append(e)
+            else:
+                left.append((row, e))
+        self._pending = left
+        return [
+            " | ".join(f"{e['kind']}: {e['message']}" for e in due).replace(",", ";").replace("\n", " ").replace("\r", " ") for due in out
+        ]
 
     def event(self, event: Event) -> None:
         self._events.append(event)
         if self.columns.events:
-            self._pending.append(event)
+            t = event.get("t_s")
+            self._pending.append((self._row_for(float(t)) if isinstance(t, (int, float)) else self.rows, event))
         self._sidecar()
 
     def close(self, **final: object) -> WireMap:
-        self.write()
+        self.write(last=True)
         self._csv.close()
         self.meta.update(final)
         self.meta["status"] = "complete"
         self.meta["rows"] = self._csv.rows
         self._sidecar()
-        return {
+        return self.reply()
+
+    def reply(self) -> WireMap:
+        """``record_stop``'s reply: the file, its rows, the sidecar, the host (and the ``error``
+        that stopped it, if one did)."""
+        out: WireMap = {
             "path": str(self.path),
             "rows": self._csv.rows,
             "sidecar": str(self.path.with_suffix(".json")),
             "host": socket.gethostname(),
         }
+        if "error" in self.meta:
+            out["error"] = self.meta["error"]
+        return out
+
+    def abandon(self, error: str, **final: object) -> int:
+        """Stop after a write failed (a full disk, ...): close the file, keeping the rows written,
+        drop the rest, and say so in the sidecar if it can still be written.  Returns the rows kept."""
+        self._buffer.clear()
+        self._pending.clear()
+        try:
+            self._csv.close()
+        except (OSError, ValueError) as exc:
+            log.error("closing the recording %s: %s", self.path, exc)
+        self.meta.update(final)
+        self.meta.update(status="failed", error=error, rows=self._csv.rows)
+        try:
+            self._sidecar()
+        except (OSError, ValueError) as exc:
+            log.error("the sidecar of the recording %s cannot be written either: %s", self.path, exc)
+        return self._csv.rows
 
     def _sidecar(self) -> None:
         write_sidecar(self.path, self.meta)
@@ -200,9 +268,10 @@ def recording_name(name: str) -> str:
 class Recordings:
     """Starting and stopping the daemon's recording (at most one at a time)."""
 
-    def __init__(self, source: StateSource, events: EventLog, *, record_dir: Path) -> None:
+    def __init__(self, source: StateSource, events: EventLog, *, record_dir: Path, alarms: AlarmBoard | None = None) -> None:
         self._source = source
         self._events = events
+        self._alarms = alarms
         self.record_dir = Path(os.path.abspath(record_dir))
         """Absolute: the notices name the file wherever the reader's working directory is."""
         self.host = socket.gethostname()
@@ -256,6 +325,8 @@ class Recordings:
             )  # fmt: skip
             raise CommandError(wire.BAD_ARGS, f"record_start: cannot record to {path}: {reason}") from None
         self.active.add(src.current()[None, :])
+        if self._alarms is not None:
+            self._alarms.clear_alarm(RECORDING_ALARM)  # an earlier recording's failure: this one writes
         host = self.host
         rate = 1.0 / (every * src.dt)
         self._events.emit(
@@ -268,8 +339,48 @@ class Recordings:
         if rec is None:
             raise CommandError(wire.UNAVAILABLE, "not recording")
         self._events.emit("recording", f"recording stopped: {self.host}:{rec.path} ({rec.rows} rows)", path=str(rec.path))
+        if self.active is None:  # writing that event failed: fault() stopped it and said why
+            return rec.reply()
         self.active = None
-        return rec.close(t_end_s=self._source.time_s())
+        try:
+            return rec.close(t_end_s=self._source.time_s())
+        except WRITE_ERRORS as exc:
+            self.active = rec
+            self.fault(exc)
+            return rec.reply()
+
+    # --- the physics loop's and the event log's calls: a failure to write never reaches them
+    def write_due(self) -> None:
+        """Write the buffered rows if it is time (the loop's housekeeping)."""
+        if self.active is not None:
+            try:
+                self.active.maybe_write()
+            except WRITE_ERRORS as exc:
+                self.fault(exc)
+
+    def event(self, event: Event) -> None:
+        """An event for the recording's sidecar and event column."""
+        if self.active is not None:
+            try:
+                self.active.event(event)
+            except WRITE_ERRORS as exc:
+                self.fault(exc)
+
+    def fault(self, exc: BaseException) -> None:
+        """Writing the recording failed (a full disk, a file system gone, ...): stop it, keep what
+        is on disk, and say so with an event and the ``recording`` alarm (cleared by the next
+        recording), rather than let the failure reach the physics tick."""
+        rec = self.active
+        if rec is None:
+            return
+        self.active = None  # first: the event below must not be delivered to it
+        error = _error(exc)
+        log.error("writing the recording %s failed (%s); it is stopped", rec.path, error)
+        rows = rec.abandon(error, t_end_s=self._source.time_s())
+        text = f"recording stopped: cannot write {self.host}:{rec.path} ({error}); the {rows} rows written are kept"
+        self._events.emit("recording", text, path=str(rec.path), error=error, rows=rows)
+        if self._alarms is not None:
+            self._alarms.raise_alarm(RECORDING_ALARM, "warning", text)
 
 
 def _si_units(description: WireMap) -> dict[str, str]:
@@ -278,3 +389,7 @@ def _si_units(description: WireMap) -> dict[str, str]:
     if not isinstance(signals, list):
         return {}
     return {str(s["name"]): str(s.get("unit", "")) for s in signals if isinstance(s, dict) and "name" in s}
+
+
+def _error(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}"

@@ -24,6 +24,7 @@ from ftelab.daemon import capabilities as cap
 from ftelab.daemon.capabilities import StateSource
 from ftelab.daemon.events import Event
 from ftelab.daemon.keeping import weather_text
+from ftelab.recording import TEXT_ENCODING, TEXT_ERRORS
 
 log = logging.getLogger(__name__)
 
@@ -76,7 +77,7 @@ class SessionLog:
                 n += 1
                 path = directory / base.replace(".md", f"-{n}.md")
         self.path = Path(os.path.abspath(path))
-        self._f = os.fdopen(fd, "w", encoding="utf-8")
+        self._f = os.fdopen(fd, "w", encoding=TEXT_ENCODING, errors=TEXT_ERRORS)
         self._queue: queue.SimpleQueue[str | None] = queue.SimpleQueue()
         self._write("".join(f"{h}\n" for h in header))
         self._write("\n| sim time | wall (UTC) | kind | what |\n|---:|---|---|---|\n")
@@ -94,7 +95,7 @@ class SessionLog:
                 break
             try:
                 self._write(text)
-            except OSError as exc:  # a full disk must not take the daemon down: say it once and stop
+            except (OSError, ValueError) as exc:  # a full disk must not take the daemon down: say it once and stop
                 log.error("the session log %s cannot be written (%s); it stops here", self.path, exc)
                 break
 

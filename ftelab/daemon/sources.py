@@ -328,11 +328,11 @@ class ReplaySource(cap.Seeking):
     def __init__(self, csv_path: Path) -> None:
         path = Path(csv_path)
         try:
-            with open(path) as f:
+            with open(path, encoding="utf-8") as f:
                 header = f.readline().strip().split(",")
             if header[-1:] == ["event"]:  # a recording's text column of events: not a signal
                 header = header[:-1]
-            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=range(len(header)))
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=range(len(header)), encoding="utf-8")
         except (OSError, ValueError) as exc:
             raise SimError(f"{path}: cannot read the recording: {exc}") from None
         if not header or header[0] != "t_s" or data.shape[0] < 2 or data.shape[1] != len(header):
@@ -400,7 +400,7 @@ def _sidecar(path: Path) -> dict[str, object]:
     if not path.exists():
         return {}
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
         log.warning("%s: unreadable sidecar (%s); replaying without it", path, exc)
         return {}
