@@ -269,4 +269,5 @@ WHAT_STYLES = {
     "disarmed": "dim",
     "replaced": "magenta",
     "reset": "cyan",
+    "kept": "red",
 }

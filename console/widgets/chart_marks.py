@@ -92,8 +92,8 @@ def mark_for(event: dict[str, Any]) -> Mark | None:
     if kind == "failure":
         failure = mapping(data.get("failure"))
         what = {"failure_active": "fired", "failure_cleared": "ended"}.get(str(data.get("what", "")))
-        if what is None:
-            return None  # armed, disarmed: nothing happened to the aircraft yet
+        if what is None or data.get("why") == "kept":
+            return None  # armed, disarmed, or kept active over a reset: nothing happened to the aircraft now
         return Mark(t, "F", f"{failure.get('id', '?')} {what}")
     if kind == "alarm":
         if "alarm" not in data or "severity" not in data:

@@ -50,3 +50,18 @@ def test_a_per_engine_channel_is_exported_in_the_chart_s_units() -> None:
     assert rows[0][1].endswith("(%)") and rows[0][2].endswith("(lbf)")
     assert float(rows[1][1]) == 50.0 and float(rows[2][1]) == 80.0
     assert abs(float(rows[1][2]) - 1000.0) < 1e-3  # 4448.22 N = 1000 lbf
+
+
+def test_a_failure_kept_over_a_reset_is_not_marked_as_fired() -> None:
+    """The daemon's event for a failure a reset kept active (docs/protocol.md): nothing fired then."""
+    failure = {"id": "engine.1", "mode": "flameout"}
+    kept = {
+        "t_s": 0.0,
+        "kind": "failure",
+        "message": "engine.1 flameout kept over the reset",
+        "data": {"what": "failure_active", "why": "kept", "failure": failure},
+    }
+    fired = {"t_s": 5.0, "kind": "failure", "message": "engine.1 flameout", "data": {"what": "failure_active", "failure": failure}}
+    assert mark_for(kept) is None
+    mark = mark_for(fired)
+    assert mark is not None and mark.text == "engine.1 fired"
