@@ -116,6 +116,12 @@ class StripChart(PlotextPlot):
         self.readout = ""
         """The cursor's read-out as drawn (``t 35.2 s: CAS 250.1 ...``), empty while live."""
 
+    def on_resize(self) -> None:
+        """Drawn again at the new size: the y ticks are chosen for the height (a chart drawn
+        before the layout settled would keep the ticks of its first height until the next redraw)."""
+        if self.store.chart_now > -math.inf:
+            self.redraw()
+
     def redraw(self) -> None:
         now = self.store.chart_now
         t0, t1 = self.view.span(now)
