@@ -90,11 +90,19 @@ class ResetDialog(SubmitDialog):
         if not self._parts:
             await box.mount(Static("Loading, weather and failures are as the scenario starts: nothing else is lost."))
         for what, detail in self._parts:
+            keep = what in self._choice.keep
             await box.mount(
-                Checkbox(f"keep the {what}", value=what in self._choice.keep, id=f"keep-{what}", compact=True),
-                Static(f"now: {detail}" if detail else "", classes="detail"),
+                Checkbox(f"keep the {what}", value=keep, id=f"keep-{what}", compact=True),
+                Static(_fate(keep, detail), id=f"fate-{what}", classes="detail"),
             )
         self.query_one("#error", Static).update("")
+
+    def on_checkbox_changed(self, event: Checkbox.Changed) -> None:
+        """Say in words what happens to the part (a tick's colour alone is easy to misread over SSH)."""
+        what = (event.checkbox.id or "").removeprefix("keep-")
+        detail = dict(self._parts or []).get(what)
+        if detail is not None:
+            self.query_one(f"#fate-{what}", Static).update(_fate(event.value, detail))
 
     def arguments(self) -> dict[str, Any]:
         if self._parts is None:
@@ -102,6 +110,10 @@ class ResetDialog(SubmitDialog):
         keep = {what for what, _ in self._parts if self.query_one(f"#keep-{what}", Checkbox).value}
         self._choice.keep = keep | (self._choice.keep - {w for w, _ in self._parts})
         return {f"keep_{what}": True for what in sorted(keep)}
+
+
+def _fate(keep: bool, detail: str) -> str:
+    return f"KEPT as now: {detail}" if keep else f"PUT BACK; now: {detail}"
 
 
 RATES_HZ: tuple[tuple[str, float | None], ...] = (

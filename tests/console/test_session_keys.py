@@ -103,6 +103,8 @@ def test_reset_shows_what_it_discards_and_keeps_what_is_ticked() -> None:
             await pilot.pause()
             app.screen.query_one("#keep-weather").focus()
             await pilot.press("space")  # keep the weather, put back the rest
+            await until(pilot, lambda: "KEPT as now: sfc 270" in str(app.screen.query_one("#fate-weather").render()), "the fate said")
+            assert str(app.screen.query_one("#fate-loading").render()).startswith("PUT BACK")
             await pilot.press("ctrl+s")
             await until(pilot, lambda: sent(link, "reset") and not sent(link, "reset")[-1].get("preview"), "the reset")
             assert sent(link, "reset")[-1] == {"keep_weather": True}
