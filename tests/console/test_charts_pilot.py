@@ -19,7 +19,8 @@ from console.units import Q
 from console.widgets.readouts import OBSERVER_READOUTS
 from console.widgets.strip import StripChart
 from tests.console.recorded import RecordedLink
-from tests.console.test_snapshots import settle, until
+from tests.console.test_snapshots import settle
+from tests.console.waiting import until
 
 FT_PER_M = 1.0 / 0.3048
 

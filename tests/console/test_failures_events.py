@@ -16,7 +16,8 @@ import pytest
 
 from console.messages import DaemonMessage
 from console.panels.events import event_cells
-from tests.console.test_failures_pilot import screen_text, start_app, until
+from tests.console.test_failures_pilot import screen_text, start_app
+from tests.console.waiting import until
 
 WALL0 = 1_800_000_000.0
 """2027-01-15 08:00:00 UTC."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import copy
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 from textual import events
@@ -27,6 +27,7 @@ from ftelab.client import ClientError, CommandError
 from sim_core.units import M_PER_FT
 from tests.console.test_console_live import type_into
 from tests.console.test_env_failures_live import choose
+from tests.console.waiting import until
 
 DEG = 0.017453292519943295
 """rad per deg."""
@@ -184,14 +185,6 @@ def screen_text(app: ConsoleApp) -> str:
 def flat(app: ConsoleApp) -> str:
     """The screen's text with runs of spaces as one (a table's cells then read as words)."""
     return " ".join(screen_text(app).split())
-
-
-async def until(pilot: Any, predicate: Callable[[], bool], what: str, timeout: float = 10.0) -> None:
-    for _ in range(int(timeout / 0.05)):
-        if predicate():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 async def on_failures(pilot: Any, app: ConsoleApp) -> Any:

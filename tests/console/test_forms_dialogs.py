@@ -25,6 +25,7 @@ from console.forms import field_text
 from console.panels.weather_dialogs import GustDialog, StormDialog
 from console.session_dialogs import NoteDialog, RecordDialog, ResetDialog
 from tests.console.recorded import RecordedLink
+from tests.console.waiting import until
 
 
 @pytest.fixture(autouse=True)
@@ -47,14 +48,6 @@ class SentLink(RecordedLink):
             self.sent.append((name, args))
             return {}
         return await super().command(name, **args)
-
-
-async def until(pilot: Any, predicate: Any, what: str) -> None:
-    for _ in range(200):
-        if predicate():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 async def started(pilot: Any, app: ConsoleApp) -> None:

@@ -7,8 +7,6 @@ The texts checked are the test's own alarm message and the recording's last fram
 
 from __future__ import annotations
 
-from typing import Any
-
 import pytest
 from textual.widgets._footer import FooterKey
 
@@ -16,6 +14,7 @@ import console.app
 from console.app import ConsoleApp
 from console.messages import DaemonMessage
 from tests.console.recorded import RecordedLink
+from tests.console.waiting import until
 
 REASON = (
     "pitch angle reached +/-89.9 deg: Euler angles are singular there; fly with the quaternion attitude "
@@ -27,14 +26,6 @@ REASON = (
 def quiet_timers(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(console.app, "NUMBERS_HZ", 1e-3)
     monkeypatch.setattr(console.app, "PLOTS_HZ", 1e-3)
-
-
-async def until(pilot: Any, predicate: Any, what: str) -> None:
-    for _ in range(200):
-        if predicate():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def screen_lines(app: ConsoleApp) -> list[str]:

@@ -26,6 +26,7 @@ from console.messages import DaemonMessage
 from console.panels.loading import loading_changed
 from sim_core.environment.weather import weather_from_mapping, weather_to_mapping
 from tests.console.recorded import RecordedLink
+from tests.console.waiting import until
 
 KT = 1852.0 / 3600.0
 
@@ -100,14 +101,6 @@ def text_of(widget: Static) -> str:
     out = Console(file=io.StringIO(), width=400, record=True, color_system=None)
     out.print(widget.content)
     return out.export_text()
-
-
-async def until(pilot: Any, predicate: Any, what: str) -> None:
-    for _ in range(200):  # 10 s
-        if predicate():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def speed_shown(env: Any) -> str | None:

@@ -12,7 +12,7 @@ import asyncio
 import copy
 import csv
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 
@@ -20,6 +20,7 @@ from console.app import ConsoleApp
 from console.session_dialogs import NoteDialog, RecordDialog, ResetDialog
 from ftelab.client import CommandError
 from tests.console.recorded import RecordedLink, load_stream
+from tests.console.waiting import until
 
 DISCARDS = [
     {"what": "loading", "detail": "2087 kg, CG 33.0 % MAC (initial 1941 kg, 35.0 % MAC)"},
@@ -57,14 +58,6 @@ class ScriptedLink(RecordedLink):
         if name == "record_start":
             return {"path": "/srv/rec/f16-1.csv", "host": "simhost", "rate_hz": args.get("rate_hz", 120.0), "channels": []}
         return await super().command(name, **args)
-
-
-async def until(pilot: Any, cond: Callable[[], object], what: str, timeout: float = 10.0) -> None:
-    for _ in range(int(timeout / 0.02)):
-        if cond():
-            return
-        await pilot.pause(0.02)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def sent(link: ScriptedLink, name: str) -> list[dict[str, Any]]:

@@ -21,6 +21,7 @@ from console.app import ConsoleApp
 from console.dialogs import HelpDialog
 from console.keys import TABS
 from tests.console.recorded import RecordedLink
+from tests.console.waiting import until
 
 SIZES = ((80, 24), (160, 48))
 SCREENS = ("1", "2", "3", "5", "6", "7")
@@ -47,14 +48,6 @@ def recorded_app() -> ConsoleApp:
     app.link = RecordedLink(app)
     app.clock = lambda: 1_800_000_000.0  # the recorded stream's own fixed wall clock
     return app
-
-
-async def until(pilot: Any, predicate: Any, what: str) -> None:
-    for _ in range(400):  # 20 s
-        if predicate():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def answered(app: ConsoleApp) -> bool:
