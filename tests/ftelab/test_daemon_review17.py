@@ -14,7 +14,6 @@ import os
 import subprocess
 import sys
 import textwrap
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -25,14 +24,6 @@ from ftelab.daemon.clock import PHYSICS
 from ftelab.recording import CsvRecorder
 from tests.ftelab.test_daemon_session import Desk
 from tests.helpers import ROOT
-
-
-@pytest.fixture
-def desk(tmp_path: Path) -> Iterator[Desk]:
-    d = Desk(tmp_path)
-    yield d
-    if d.daemon.session_log is not None:
-        d.daemon.session_log.close()
 
 
 def _rows(path: Path) -> tuple[list[str], list[list[str]]]:

@@ -8,7 +8,6 @@ from __future__ import annotations
 import csv
 import math
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -70,14 +69,6 @@ class Desk:
 
     def messages(self, kind: str | None = None) -> list[str]:
         return [str(e["message"]) for e in self.daemon.events.recent(2000) if kind is None or e["kind"] == kind]
-
-
-@pytest.fixture
-def desk(tmp_path: Path) -> Iterator[Desk]:
-    d = Desk(tmp_path)
-    yield d
-    if d.daemon.session_log is not None:
-        d.daemon.session_log.close()
 
 
 def _disturb(desk: Desk) -> None:
