@@ -44,7 +44,7 @@ from console.widgets.envelope import CgEnvelope
 from console.widgets.footer import KeyFooter
 from console.widgets.instruments import InstrumentPanel
 from console.widgets.status import StatusBar
-from console.widgets.strip import group_for, window_label
+from console.widgets.strip import window_label
 from console.widgets.views import AircraftViews
 from console.workers import start
 from ftelab.client import ClientError, CommandError
@@ -495,7 +495,7 @@ class ConsoleApp(App[None]):
             if args is not None:
                 self.command("record_start", then=self._say_recording, **args)
 
-        self.push_screen(RecordDialog(self._plotted_signals(), self.record_choice), record)
+        self.push_screen(RecordDialog(self.observer_panel.plotted_signals(), self.record_choice), record)
 
     def _say_recording(self, reply: Reply | None) -> None:
         if reply is None:
@@ -503,13 +503,7 @@ class ConsoleApp(App[None]):
         rate = finite(reply.get("rate_hz"))
         host = reply.get("host")
         where = f"{reply.get('path', '?')}" + (f" on {host}" if host else "")
-        self.notify(where + (f" at {rate:.4g} Hz" if rate else ""), title="Recording", timeout=10)
-        self._log_local("record", f"recording to {where}")
-
-    def _plotted_signals(self) -> list[str]:
-        """The signals the strip charts plot now, in their order."""
-        groups = (group_for(k) for k in self.observer_panel.groups)
-        return list(dict.fromkeys(s for g in groups if g is not None for s in g.signals))
+        self.notify(where + (f" at {rate:.4g} Hz" if rate else ""), title="Recording", timeout=10)  # the daemon logs it
 
     def action_note(self) -> None:
         def add(args: dict[str, Any] | None) -> None:
@@ -526,7 +520,7 @@ class ConsoleApp(App[None]):
             paths = [export.new_file(export.export_dir(), stem, ".svg", self.export_screenshot(title=f"ftelab {tab}"))]
             if tab == "observer":
                 panel = self.observer_panel
-                names = self._plotted_signals()
+                names = self.observer_panel.plotted_signals()
                 t0, t1 = panel.view.span(self.store.chart_now)  # what the charts show: live, paused or scrolled
                 trace = self.store.between(names, t0, t1)
                 paths.append(export.new_file(export.export_dir(), stem, ".csv", export.charts_csv(trace.sim_t, trace.cols, names)))

@@ -59,6 +59,11 @@ class ObserverPanel(Horizontal):
         groups = (group_for(k) for k in self.groups)
         return [StripChart(self.store, g, self.view) for g in groups if g is not None]
 
+    def plotted_signals(self) -> list[str]:
+        """The signals the charts plot now, in their order, each once (a recording or an export of them)."""
+        groups = (group_for(k) for k in self.groups)
+        return list(dict.fromkeys(s for g in groups if g is not None for s in g.signals))
+
     # --- choices --------------------------------------------------------------------------
     def cycle_window(self) -> float:
         """The next longer of WINDOWS_S (after the longest, the shortest again; from a zoomed window,
