@@ -20,6 +20,8 @@ import numpy as np
 from console.units import quantity
 
 EXPORT_DIR_ENV = "FTELAB_EXPORT_DIR"
+EXTRA_DECIMALS = 2
+"""The CSV's decimals beyond the screen's (it is for analysis: a little finer than what is read)."""
 
 
 def export_dir() -> Path:
@@ -57,14 +59,16 @@ def column_name(signal: str) -> str:
 
 def charts_csv(t: np.ndarray, columns: dict[str, np.ndarray], signals: Sequence[str]) -> str:
     """The charts' samples as CSV: sim time (s; it goes back where a reset or recall is in the
-    window), then each signal in its display unit (NaN: empty)."""
+    window), then each signal in its display unit with two decimals more than the screen shows
+    (``-0.0000``, not ``-4.39e-29``: a spreadsheet's columns line up; NaN: empty)."""
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
     names = [s for s in signals if s in columns]
     w.writerow(["t (s)", *(column_name(s) for s in names)])
     scaled = [_shown(s, columns[s]) for s in names]
+    decimals = [EXTRA_DECIMALS + (q.decimals if (q := quantity(s)) is not None else 4) for s in names]
     for i, tm in enumerate(t.tolist()):
-        w.writerow([f"{tm:.2f}", *("" if not np.isfinite(v[i]) else f"{v[i]:.6g}" for v in scaled)])
+        w.writerow([f"{tm:.2f}", *("" if not np.isfinite(v[i]) else f"{v[i]:.{d}f}" for v, d in zip(scaled, decimals))])
     return out.getvalue()
 
 

@@ -65,3 +65,11 @@ def test_a_failure_kept_over_a_reset_is_not_marked_as_fired() -> None:
     assert mark_for(kept) is None
     mark = mark_for(fired)
     assert mark is not None and mark.text == "engine.1 fired"
+
+
+def test_the_export_writes_fixed_decimals_not_exponents() -> None:
+    """A trimmed aileron at -4.4e-29 rad reads as the screen would, a little finer: -0.0000 deg."""
+    text = charts_csv(
+        np.array([0.0]), {"aileron_rad": np.array([-7.66e-31]), "alt_msl_m": np.array([4572.0])}, ["aileron_rad", "alt_msl_m"]
+    )
+    assert text.splitlines()[1] == "0.00,-0.0000,15000.00"
